@@ -1,0 +1,13 @@
+"""flexlv: a flexible launch vehicle under a follower thrust force.
+
+A two-stage airframe is modelled as a free-free jointed bipartite Bernoulli beam (rotational
+spring ``kr`` and shear spring ``ks`` at the joint) carrying the thrust as a follower force at its
+tail.  flexlv finds the thrust it can bear before divergence or flutter, its response at the IMU,
+and the pitch loop with an adaptive notch filter that keeps the bending out of the actuator.
+
+The numeric work runs in a Rust core (``flexlv._core``); this package is the public API.
+"""
+
+from flexlv._core import ConvergenceError, DivergenceError, __version__
+
+__all__ = ["ConvergenceError", "DivergenceError", "__version__"]

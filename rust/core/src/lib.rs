@@ -1,0 +1,35 @@
+//! # flexlv-core
+//!
+//! The numeric core of flexlv, a pure Rust crate (no pyo3). It carries out the study of
+//! Kavianipour & Khoshnood, *Reduction of the actuator oscillations in a free–free jointed bipartite
+//! beam model under a follower force* (the paper), corrected as in the project's DESIGN.md:
+//!
+//! | stage | module | paper |
+//! |---|---|---|
+//! | mode shapes of the jointed free–free beam | [`modes`] | Eq. 13–15 (sign of Eq. 15 corrected) |
+//! | Ritz matrices M, K0, G, F | [`ritz`] | Eq. 10–12 |
+//! | frequencies vs follower force, critical force | [`stability`] | §4.1, Eq. 23 |
+//! | Newmark-β and RK4 integration | [`integrate`] | §4.2 |
+//! | lattice notch with FRLS tracking (`no_std`) | [`notch`] | Eq. 19–22 |
+//! | pitch channel and the coupled loop | [`pitch`], [`closed_loop`] | Eq. 16–18, §4.3 |
+//!
+//! Without the default `std` feature only [`notch`] (and [`error`]) build, under `#![no_std]`.
+#![cfg_attr(not(feature = "std"), no_std)]
+
+pub mod error;
+pub mod notch;
+
+#[cfg(feature = "std")]
+pub mod closed_loop;
+#[cfg(feature = "std")]
+pub mod integrate;
+#[cfg(feature = "std")]
+pub mod modes;
+#[cfg(feature = "std")]
+pub mod pitch;
+#[cfg(feature = "std")]
+pub mod ritz;
+#[cfg(feature = "std")]
+pub mod stability;
+
+pub use error::{CoreError, CoreResult};
