@@ -1,1 +1,586 @@
-//! placeholder: filled in by its issue
+//! Frequencies versus follower force and the critical force (paper §4.1, Eq. 23).
+//!
+//! Undamped: q = q̄·e^(iωt) in M q̈ + K(P0) q = 0 gives the eigenvalues μ = ω² of M⁻¹K(P0).
+//! The non-dimensional frequency is ω̄ = ω/ω1(0) = √μ/λ1². Instability of the lowest
+//! `n_monitor` modes: **divergence** when a real μ crosses 0, **flutter** when two real μ meet and
+//! leave the real axis as a complex pair.
+//!
+//! Damped (modal damping ratios ζ, C = diag(2ζᵢλᵢ²)): the first-order eigenproblem of
+//! `[[0, I], [−M⁻¹K, −M⁻¹C]]`; unstable when an eigenvalue s of a monitored mode has Re s > 0.
+//! Small damping can *lower* the critical force of a follower-loaded system (the destabilisation
+//! paradox), so the damped value does not tend to the undamped one as ζ → 0.
+//!
+//! The search steps P0 upward with a step limited by the predicted distance to the nearest
+//! event (each indicator — the squared normalised gap of two neighbouring frequencies, the lowest
+//! μ, the damped margin −Re s — is linear in P0 near its event, so its linear extrapolation is a
+//! reliable forecast), so a flutter window is not stepped over blindly; the bracket is then
+//! refined to `rel_tol` by a safeguarded Illinois iteration on the event function, with the
+//! stability predicate deciding the bracket.
+
+use crate::error::{CoreError, CoreResult};
+use crate::ritz::RitzModel;
+use faer::{c64, Mat};
+
+/// Kind of the first instability.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// two frequencies meet and become complex (dynamic instability)
+    Flutter,
+    /// a frequency goes through zero (static instability)
+    Divergence,
+}
+
+impl Kind {
+    /// `"flutter"` or `"divergence"`.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Kind::Flutter => "flutter",
+            Kind::Divergence => "divergence",
+        }
+    }
+}
+
+/// The critical follower force and what happens there.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Critical {
+    /// P0cr (non-dimensional, P0·L²/EI)
+    pub p0: f64,
+    /// flutter or divergence
+    pub kind: Kind,
+    /// the modes involved (1-based, in order of frequency just below P0cr); for divergence
+    /// both entries are the diverging mode
+    pub modes: (usize, usize),
+    /// ω̄ = ω/ω1(0) at P0cr (0 for divergence)
+    pub frequency: f64,
+    /// number of Ritz modes used
+    pub n_modes: usize,
+}
+
+/// Options of [`critical_force`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct CriticalOptions {
+    /// how many of the lowest frequencies are monitored (paper: 4)
+    pub n_monitor: usize,
+    /// modal damping ratios ζᵢ (one per Ritz mode), or `None` for the undamped system
+    pub damping: Option<Vec<f64>>,
+    /// search limit: no instability below it is an error
+    pub p0_max: f64,
+    /// relative tolerance on P0cr
+    pub rel_tol: f64,
+}
+
+impl Default for CriticalOptions {
+    fn default() -> Self {
+        Self {
+            n_monitor: 4,
+            damping: None,
+            p0_max: 2000.0,
+            rel_tol: 1e-6,
+        }
+    }
+}
+
+impl CriticalOptions {
+    fn validate(&self, n: usize) -> CoreResult<()> {
+        if self.n_monitor < 1 || self.n_monitor > n {
+            return Err(CoreError::InvalidParameter {
+                name: "n_monitor",
+                allowed: "1 <= n_monitor <= n_modes",
+                value: self.n_monitor as f64,
+            });
+        }
+        if !(self.p0_max.is_finite() && self.p0_max > 0.0 && self.p0_max <= 1e7) {
+            return Err(CoreError::InvalidParameter {
+                name: "p0_max",
+                allowed: "0 < p0_max <= 1e7",
+                value: self.p0_max,
+            });
+        }
+        if !(self.rel_tol.is_finite() && self.rel_tol >= 1e-13 && self.rel_tol <= 1e-2) {
+            return Err(CoreError::InvalidParameter {
+                name: "rel_tol",
+                allowed: "1e-13 <= rel_tol <= 1e-2",
+                value: self.rel_tol,
+            });
+        }
+        if let Some(z) = &self.damping {
+            if z.len() != n {
+                return Err(CoreError::InvalidInput {
+                    name: "damping",
+                    reason: "needs one damping ratio per Ritz mode",
+                });
+            }
+            for &v in z {
+                if !(v.is_finite() && (0.0..=10.0).contains(&v)) {
+                    return Err(CoreError::InvalidParameter {
+                        name: "damping",
+                        allowed: "0 <= zeta <= 10 for every mode",
+                        value: v,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Validates a follower force value, `|P0| ≤ 1e7` and finite.
+pub fn check_p0(p0: f64) -> CoreResult<f64> {
+    crate::error::check_closed("p0", p0, -1e7, 1e7, "finite, -1e7 <= p0 <= 1e7")
+}
+
+/// M⁻¹K0, M⁻¹G, M⁻¹F precomputed, so that M⁻¹K(P0) costs N² per evaluation.
+#[derive(Debug, Clone)]
+pub struct Dynamics {
+    a0: Mat<f64>,
+    ag: Mat<f64>,
+    af: Mat<f64>,
+    ac: Option<Mat<f64>>,
+    omega1: f64,
+}
+
+impl Dynamics {
+    /// Precomputes from the model (and the damping ratios, if any).
+    pub fn new(model: &RitzModel, damping: Option<&[f64]>) -> CoreResult<Self> {
+        let lu = model.m.partial_piv_lu();
+        let solve = |b: &Mat<f64>| -> Mat<f64> {
+            use faer::linalg::solvers::Solve;
+            lu.solve(b)
+        };
+        let a0 = solve(&model.k0);
+        let ag = solve(&model.g);
+        let af = solve(&model.f);
+        let ac = damping.map(|z| solve(&model.damping_matrix(z)));
+        for m in [&a0, &ag, &af] {
+            if m.col_iter().any(|c| c.iter().any(|v| !v.is_finite())) {
+                return Err(CoreError::NoConvergence {
+                    what: "mass matrix solve",
+                });
+            }
+        }
+        Ok(Self {
+            a0,
+            ag,
+            af,
+            ac,
+            omega1: model.omega1(),
+        })
+    }
+
+    fn n(&self) -> usize {
+        self.a0.nrows()
+    }
+
+    /// M⁻¹K(P0).
+    pub fn system_matrix(&self, p0: f64) -> Mat<f64> {
+        let n = self.n();
+        Mat::<f64>::from_fn(n, n, |i, j| {
+            self.a0[(i, j)] - p0 * self.ag[(i, j)] + p0 * self.af[(i, j)]
+        })
+    }
+
+    /// μ = ω² (undamped), sorted by real part then imaginary part.
+    pub fn mu(&self, p0: f64) -> CoreResult<Vec<c64>> {
+        let mut ev =
+            self.system_matrix(p0)
+                .eigenvalues()
+                .map_err(|_| CoreError::NoConvergence {
+                    what: "eigenvalues of M^-1 K(P0)",
+                })?;
+        sort_complex(&mut ev);
+        Ok(ev)
+    }
+
+    /// Eigenvalues s of the first-order system `[[0, I], [−M⁻¹K, −M⁻¹C]]` (C = 0 if undamped).
+    pub fn state_eigenvalues(&self, p0: f64) -> CoreResult<Vec<c64>> {
+        let n = self.n();
+        let a = self.system_matrix(p0);
+        let s = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+            (true, true) => 0.0,
+            (true, false) => {
+                if i == j - n {
+                    1.0
+                } else {
+                    0.0
+                }
+            }
+            (false, true) => -a[(i - n, j)],
+            (false, false) => self.ac.as_ref().map_or(0.0, |c| -c[(i - n, j - n)]),
+        });
+        s.eigenvalues().map_err(|_| CoreError::NoConvergence {
+            what: "eigenvalues of the first-order system",
+        })
+    }
+
+    /// ω̄ = √μ / ω1(0), sorted by real part (Eq. 23).
+    pub fn frequencies(&self, p0: f64) -> CoreResult<Vec<c64>> {
+        let mut w: Vec<c64> = self
+            .mu(p0)?
+            .into_iter()
+            .map(|m| m.sqrt() / self.omega1)
+            .collect();
+        sort_complex(&mut w);
+        Ok(w)
+    }
+}
+
+fn sort_complex(v: &mut [c64]) {
+    v.sort_by(|a, b| a.re.total_cmp(&b.re).then(a.im.total_cmp(&b.im)));
+}
+
+/// The stability state at one P0.
+struct Status {
+    unstable: Option<(Kind, (usize, usize))>,
+    /// indicators, positive while stable, each ≈ linear in P0 near its event
+    indicators: Vec<f64>,
+}
+
+impl Dynamics {
+    fn status_undamped(&self, p0: f64, n_mon: usize) -> CoreResult<(Status, Vec<c64>)> {
+        let mu = self.mu(p0)?;
+        let n = mu.len();
+        let scale = mu
+            .iter()
+            .take(n_mon.min(n))
+            .map(|m| m.norm())
+            .fold(self.omega1 * self.omega1, f64::max);
+        let is_complex = |m: &c64| m.im.abs() > 1e-10 * scale;
+        let mut unstable = None;
+        for k in 0..n_mon {
+            if is_complex(&mu[k]) {
+                // conjugate partner is adjacent (sorted by real part then imaginary part)
+                let (a, b) = if k + 1 < n && (mu[k + 1] - mu[k].conj()).norm() < 1e-6 * scale {
+                    (k, k + 1)
+                } else {
+                    (k.saturating_sub(1), k)
+                };
+                unstable = Some((Kind::Flutter, (a + 1, b + 1)));
+                break;
+            }
+            if mu[k].re < 0.0 {
+                unstable = Some((Kind::Divergence, (k + 1, k + 1)));
+                break;
+            }
+        }
+        let mut indicators = Vec::with_capacity(n_mon + 1);
+        indicators.push(mu[0].re / (self.omega1 * self.omega1));
+        for k in 0..n_mon.min(n - 1) {
+            let d = (mu[k + 1] - mu[k]) / (mu[k + 1].norm() + mu[k].norm());
+            indicators.push((d * d).re);
+        }
+        Ok((
+            Status {
+                unstable,
+                indicators,
+            },
+            mu,
+        ))
+    }
+
+    /// Monitored damped eigenvalues: one per mode (Im s ≥ 0), the `n_mon` lowest by |s|.
+    fn monitored_damped(&self, p0: f64, n_mon: usize) -> CoreResult<Vec<c64>> {
+        let mut s: Vec<c64> = self
+            .state_eigenvalues(p0)?
+            .into_iter()
+            .filter(|z| z.im >= 0.0)
+            .collect();
+        s.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
+        s.truncate(n_mon);
+        Ok(s)
+    }
+
+    fn status_damped(&self, p0: f64, n_mon: usize) -> CoreResult<(Status, Vec<c64>)> {
+        let s = self.monitored_damped(p0, n_mon)?;
+        let w1 = self.omega1;
+        let mut unstable = None;
+        let mut worst = f64::NEG_INFINITY;
+        for (k, z) in s.iter().enumerate() {
+            if z.re > 1e-12 * w1 && z.re > worst {
+                worst = z.re;
+                let kind = if z.im.abs() <= 1e-9 * w1 {
+                    Kind::Divergence
+                } else {
+                    Kind::Flutter
+                };
+                let partner = nearest_in_frequency(&s, k);
+                let pair = if kind == Kind::Divergence {
+                    (k + 1, k + 1)
+                } else {
+                    (k.min(partner) + 1, k.max(partner) + 1)
+                };
+                unstable = Some((kind, pair));
+            }
+        }
+        let mut indicators: Vec<f64> = s.iter().map(|z| -z.re / w1).collect();
+        for k in 0..s.len().saturating_sub(1) {
+            let d = (s[k + 1].im - s[k].im) / (s[k + 1].norm() + s[k].norm());
+            indicators.push(d * d);
+        }
+        Ok((
+            Status {
+                unstable,
+                indicators,
+            },
+            s,
+        ))
+    }
+}
+
+fn nearest_in_frequency(s: &[c64], k: usize) -> usize {
+    let mut best = if k == 0 { 1.min(s.len() - 1) } else { k - 1 };
+    for j in 0..s.len() {
+        if j != k && (s[j].im - s[k].im).abs() < (s[best].im - s[k].im).abs() {
+            best = j;
+        }
+    }
+    best
+}
+
+/// The critical follower force of `model` (see the module documentation).
+///
+/// # Errors
+/// Bad options → [`CoreError::InvalidParameter`]; no instability of the monitored modes up to
+/// `p0_max`, or a failed eigen-solve → [`CoreError::NoConvergence`].
+pub fn critical_force(model: &RitzModel, opts: &CriticalOptions) -> CoreResult<Critical> {
+    let n = model.n();
+    opts.validate(n)?;
+    let dyn_ = Dynamics::new(model, opts.damping.as_deref())?;
+    let damped = opts.damping.is_some();
+    let n_mon = opts.n_monitor;
+    let status = |p: f64| -> CoreResult<(Status, Vec<c64>)> {
+        if damped {
+            dyn_.status_damped(p, n_mon)
+        } else {
+            dyn_.status_undamped(p, n_mon)
+        }
+    };
+
+    // 1. scan upward with a forecast-limited step
+    let (s0, _) = status(0.0)?;
+    if s0.unstable.is_some() {
+        return Err(CoreError::NoConvergence {
+            what: "critical force search (already unstable at P0 = 0)",
+        });
+    }
+    let mut p_prev = 0.0;
+    let mut ind_prev = s0.indicators;
+    let mut p_stable = 0.0;
+    let mut h = 1.0_f64;
+    let p_unstable;
+    loop {
+        let h_max = 4.0_f64.max(0.04 * p_prev);
+        let h_min = 1e-3 * (1.0 + p_prev);
+        h = h.clamp(h_min, h_max);
+        let p = (p_prev + h).min(opts.p0_max);
+        let (st, _) = status(p)?;
+        if st.unstable.is_some() {
+            p_unstable = p;
+            break;
+        }
+        // forecast the nearest event from the change of each indicator
+        let mut dist = f64::INFINITY;
+        for (now, before) in st.indicators.iter().zip(ind_prev.iter()) {
+            let slope = (now - before) / (p - p_prev);
+            if slope < 0.0 && *now > 0.0 {
+                dist = dist.min(now / -slope);
+            }
+        }
+        p_stable = p;
+        if p >= opts.p0_max {
+            return Err(CoreError::NoConvergence {
+                what: "critical force search (no instability of the monitored modes below p0_max)",
+            });
+        }
+        h = (0.7 * dist).min(2.0 * h);
+        p_prev = p;
+        ind_prev = st.indicators;
+    }
+
+    // 2. refine the bracket [p_stable, p_unstable]
+    let (mut a, mut b) = (p_stable, p_unstable);
+    let (st_b, ev_b) = status(b)?;
+    let (kind, pair) = st_b.unstable.expect("unstable at b");
+    let event = |ev: &[c64]| -> f64 {
+        match (damped, kind) {
+            (false, Kind::Flutter) => {
+                let (i, j) = (pair.0 - 1, pair.1 - 1);
+                let d = (ev[j] - ev[i]) / (ev[j].norm() + ev[i].norm());
+                (d * d).re
+            }
+            (false, Kind::Divergence) => ev[pair.0 - 1].re,
+            (true, _) => -ev.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max),
+        }
+    };
+    let (_, ev_a) = status(a)?;
+    let (mut fa, mut fb) = (event(&ev_a), event(&ev_b));
+    let mut side = 0i32;
+    let mut iter = 0;
+    while b - a > opts.rel_tol * b {
+        iter += 1;
+        if iter > 200 {
+            return Err(CoreError::NoConvergence {
+                what: "critical force refinement",
+            });
+        }
+        let width = b - a;
+        let mut x = if fa.is_finite() && fb.is_finite() && fa > 0.0 && fb < 0.0 && iter % 4 != 0 {
+            a + fa * (b - a) / (fa - fb)
+        } else {
+            0.5 * (a + b)
+        };
+        // keep the proposal strictly inside, at least a tolerance away from the ends
+        let guard = 0.25 * opts.rel_tol * b;
+        x = x.clamp(a + guard, b - guard);
+        let (st, ev) = status(x)?;
+        let fx = event(&ev);
+        if st.unstable.is_some() {
+            b = x;
+            fb = if fx < 0.0 { fx } else { -f64::MIN_POSITIVE };
+            if side == 1 {
+                fa *= 0.5;
+            }
+            side = 1;
+        } else {
+            a = x;
+            fa = if fx > 0.0 { fx } else { f64::MIN_POSITIVE };
+            if side == -1 {
+                fb *= 0.5;
+            }
+            side = -1;
+        }
+        if b - a > 0.75 * width && iter % 4 == 3 {
+            side = 0;
+        }
+    }
+
+    // 3. classify just above P0cr and read the frequency where the pair meets
+    let (st_b, ev_b) = status(b)?;
+    let (kind, pair) = st_b.unstable.unwrap_or((kind, pair));
+    let frequency = match kind {
+        Kind::Divergence => 0.0,
+        Kind::Flutter => {
+            if damped {
+                let i = pair.0 - 1;
+                let j = pair.1 - 1;
+                0.5 * (ev_b[i].im + ev_b[j].im) / dyn_.omega1
+            } else {
+                let (_, ev_a) = status(a)?;
+                let i = pair.0 - 1;
+                let j = pair.1 - 1;
+                let mu_meet = 0.25 * (ev_a[i].re + ev_a[j].re + ev_b[i].re + ev_b[j].re);
+                mu_meet.max(0.0).sqrt() / dyn_.omega1
+            }
+        }
+    };
+    Ok(Critical {
+        p0: 0.5 * (a + b),
+        kind,
+        modes: pair,
+        frequency,
+        n_modes: n,
+    })
+}
+
+/// P0cr for increasing numbers of modes `ns` (each a fresh Ritz model of `beam`).
+pub fn convergence(
+    beam: &crate::modes::JointedBeam,
+    ns: &[usize],
+    opts: &CriticalOptions,
+) -> CoreResult<Vec<Critical>> {
+    ns.iter()
+        .map(|&n| {
+            let model = RitzModel::new(beam, n)?;
+            let mut o = opts.clone();
+            if let Some(z) = &opts.damping {
+                // one ratio for all modes when the user gave a shorter list
+                o.damping = Some(vec![z.first().copied().unwrap_or(0.0); n]);
+            }
+            critical_force(&model, &o)
+        })
+        .collect()
+}
+
+/// A converged P0cr: N = 8, 12, 16, … until two successive values agree to `rtol`
+/// (at most `n_max` modes). Returns the sequence; its last entry is the converged value.
+pub fn converged_critical_force(
+    beam: &crate::modes::JointedBeam,
+    opts: &CriticalOptions,
+    rtol: f64,
+    n_max: usize,
+) -> CoreResult<Vec<Critical>> {
+    crate::error::check_closed("rtol", rtol, 1e-10, 0.1, "1e-10 <= rtol <= 0.1")?;
+    crate::modes::check_count(n_max)?;
+    let mut out: Vec<Critical> = Vec::new();
+    let mut n = 8usize.max(opts.n_monitor + 1).min(n_max);
+    loop {
+        let c = convergence(beam, &[n], opts)?.remove(0);
+        let done = out
+            .last()
+            .is_some_and(|p| (p.p0 - c.p0).abs() <= rtol * c.p0 && p.kind == c.kind);
+        out.push(c);
+        if done || n >= n_max {
+            return Ok(out);
+        }
+        n = (n + 4).min(n_max);
+    }
+}
+
+/// One configuration of a design-space sweep.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Configuration {
+    /// joint position
+    pub l1: f64,
+    /// rotational joint stiffness
+    pub kr: f64,
+    /// shear joint stiffness
+    pub ks: f64,
+}
+
+/// P0cr of many configurations in parallel (rayon; faer runs sequentially inside).
+/// Each entry is computed exactly as a single [`critical_force`] call would.
+pub fn critical_force_many(
+    configs: &[Configuration],
+    n_modes: usize,
+    opts: &CriticalOptions,
+) -> Vec<CoreResult<Critical>> {
+    use rayon::prelude::*;
+    faer::set_global_parallelism(faer::Par::Seq);
+    configs
+        .par_iter()
+        .map(|c| {
+            let beam = crate::modes::JointedBeam::new(c.l1, c.kr, c.ks)?;
+            let model = RitzModel::new(&beam, n_modes)?;
+            critical_force(&model, opts)
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::modes::JointedBeam;
+
+    fn crit(l1: f64, kr: f64, ks: f64, n: usize) -> Critical {
+        let b = JointedBeam::new(l1, kr, ks).unwrap();
+        let m = RitzModel::new(&b, n).unwrap();
+        critical_force(&m, &CriticalOptions::default()).unwrap()
+    }
+
+    #[test]
+    fn uniform_beam_flutters_at_beal_value() {
+        let c = crit(0.5, 1e10, 1e10, 8);
+        assert_eq!(c.kind, Kind::Flutter);
+        assert_eq!(c.modes, (1, 2));
+        assert!((c.p0 - 109.72).abs() < 0.05, "{c:?}");
+        let w = c.frequency * 4.730040745f64.powi(2);
+        assert!((w - 23.07).abs() < 0.1, "ω = {w}");
+    }
+
+    #[test]
+    fn paper_case_flutters_near_109_3() {
+        let c = crit(0.2, 3000.0, 3000.0, 8);
+        assert_eq!(c.kind, Kind::Flutter);
+        assert_eq!(c.modes, (1, 2));
+        assert!((c.p0 - 109.3).abs() < 0.3, "{c:?}");
+    }
+}
