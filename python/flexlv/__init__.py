@@ -9,5 +9,25 @@ The numeric work runs in a Rust core (``flexlv._core``); this package is the pub
 """
 
 from flexlv._core import ConvergenceError, DivergenceError, __version__
+from flexlv.structure import (
+    Convergence,
+    CriticalForce,
+    FrequencySweep,
+    JointedBeam,
+    Modes,
+    RitzModel,
+    critical_force_points,
+)
 
-__all__ = ["ConvergenceError", "DivergenceError", "__version__"]
+__all__ = [
+    "ConvergenceError",
+    "DivergenceError",
+    "__version__",
+    "JointedBeam",
+    "Modes",
+    "RitzModel",
+    "CriticalForce",
+    "FrequencySweep",
+    "Convergence",
+    "critical_force_points",
+]

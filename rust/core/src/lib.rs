@@ -33,3 +33,9 @@ pub mod ritz;
 pub mod stability;
 
 pub use error::{CoreError, CoreResult};
+
+/// Re-exported so that users (and the binding) name the same matrix types.
+#[cfg(feature = "std")]
+pub use faer;
+#[cfg(feature = "std")]
+pub use nalgebra;
