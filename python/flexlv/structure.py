@@ -378,15 +378,15 @@ class JointedBeam:
     l1 : float
         Joint position from the nose, ``0 < l1 < 1``.
     kr : float
-        Rotational joint stiffness ``kr L / EI``, ``0 < kr <= 1e12``.
+        Rotational joint stiffness ``kr L / EI``, ``1e-6 <= kr <= 1e12``.
     ks : float
-        Shear joint stiffness ``ks L^3 / EI``, ``0 < ks <= 1e12``.
+        Shear joint stiffness ``ks L^3 / EI``, ``1e-6 <= ks <= 1e12``.
     """
 
     def __init__(self, l1: float, kr: float, ks: float):
         l1 = as_finite_float("l1", l1, 0.0, 1.0, "0 < l1 < 1", open_lo=True, open_hi=True)
-        kr = as_finite_float("kr", kr, 0.0, 1e12, "0 < kr <= 1e12", open_lo=True)
-        ks = as_finite_float("ks", ks, 0.0, 1e12, "0 < ks <= 1e12", open_lo=True)
+        kr = as_finite_float("kr", kr, 1e-6, 1e12, "1e-6 <= kr <= 1e12")
+        ks = as_finite_float("ks", ks, 1e-6, 1e12, "1e-6 <= ks <= 1e12")
         self._core = _core.JointedBeam(l1, kr, ks)
 
     @property
@@ -480,8 +480,8 @@ def critical_force_points(l1, kr, ks, n_modes: int = 8, n_monitor: int = 4) -> d
         -1 none), ``mode_a``, ``mode_b`` (1-based), ``frequency``, ``error`` (list of messages).
     """
     a = as_finite_array("l1", l1, ndim=1, lo=0.0, hi=1.0, allowed="0 < l1 < 1")
-    b = as_finite_array("kr", kr, ndim=1, lo=0.0, hi=1e12, allowed="0 < kr <= 1e12")
-    c = as_finite_array("ks", ks, ndim=1, lo=0.0, hi=1e12, allowed="0 < ks <= 1e12")
+    b = as_finite_array("kr", kr, ndim=1, lo=1e-6, hi=1e12, allowed="1e-6 <= kr <= 1e12")
+    c = as_finite_array("ks", ks, ndim=1, lo=1e-6, hi=1e12, allowed="1e-6 <= ks <= 1e12")
     p, k, ma, mb, w, err = _core.critical_force_many(
         a, b, c, as_int("n_modes", n_modes, 1, 100), as_int("n_monitor", n_monitor, 1, 100)
     )

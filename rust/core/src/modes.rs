@@ -39,8 +39,14 @@ type M4 = SMatrix<f64, 4, 4>;
 pub const MAX_MODES: usize = 100;
 /// Joint stiffness range accepted (non-dimensional kr·L/EI and ks·L³/EI).
 pub const MAX_STIFFNESS: f64 = 1e12;
-/// Smallest λ at which roots are searched; an elastic root below it would need kr or ks ≲ 1e-12.
-const LAMBDA_FLOOR: f64 = 1e-3;
+/// Smallest joint stiffness accepted.
+pub const MIN_STIFFNESS: f64 = 1e-6;
+/// Roots are searched above λ_floor = FLOOR_NU / min(l1, l2): below a member frequency parameter
+/// ν = λℓ ≈ 1e-4 the two rigid-body eigenvalues (≈ −ν⁴/12 of the scaled dynamic stiffness)
+/// drown in round-off and the count is no longer trustworthy. With kr, ks ≥ 1e-6 the lowest
+/// elastic root is ≳ 0.04 ((4·ks)^(1/4)), well above the floor for 0.05 ≤ l1 ≤ 0.95; elsewhere
+/// a root below the floor is reported as an error, never skipped.
+const FLOOR_NU: f64 = 1e-3;
 
 /// The non-dimensional jointed free–free beam: joint at `l1`, rotational spring `kr`, shear
 /// spring `ks` (paper Eq. 6: kr̄ = kr·L/EI, ks̄ = ks·L³/EI).
@@ -73,12 +79,12 @@ impl JointedBeam {
     /// Validates and builds the beam.
     ///
     /// # Errors
-    /// [`CoreError::InvalidParameter`] when `l1 ∉ (0, 1)` or `kr`, `ks ∉ (0, 1e12]`, or any is
+    /// [`CoreError::InvalidParameter`] when `l1 ∉ (0, 1)` or `kr`, `ks ∉ [1e-6, 1e12]`, or any is
     /// not finite.
     pub fn new(l1: f64, kr: f64, ks: f64) -> CoreResult<Self> {
         check_open("l1", l1, 0.0, 1.0, "0 < l1 < 1")?;
-        check_stiffness("kr", kr, "0 < kr <= 1e12")?;
-        check_stiffness("ks", ks, "0 < ks <= 1e12")?;
+        check_stiffness("kr", kr, "1e-6 <= kr <= 1e12")?;
+        check_stiffness("ks", ks, "1e-6 <= ks <= 1e12")?;
         Ok(Self { l1, kr, ks })
     }
 
@@ -150,19 +156,7 @@ impl JointedBeam {
         // DOFs scaled as (w, θ/λ) and the whole matrix divided by λ³: springs become κ.
         let kappa_s = self.ks / (lam * lam * lam);
         let kappa_r = self.kr / lam;
-        for (p, q, kap) in [(2usize, 4usize, kappa_s), (3, 5, kappa_r)] {
-            k[(p, p)] += kap;
-            k[(q, q)] += kap;
-            k[(p, q)] -= kap;
-            k[(q, p)] -= kap;
-        }
-        let k = (k + k.transpose()) * 0.5;
-        let eig = k
-            .try_symmetric_eigen(1e-15, 10_000)
-            .ok_or(CoreError::NoConvergence {
-                what: "Wittrick-Williams dynamic-stiffness eigenvalues",
-            })?;
-        let negative = eig.eigenvalues.iter().filter(|&&e| e < 0.0).count();
+        let negative = spring_assembly_negative_count(k, [(2, 4, kappa_s), (3, 5, kappa_r)])?;
         let total = clamped_count(lam * l1) + clamped_count(lam * l2) + negative;
         // two rigid-body modes (λ = 0) are always below any λ > 0
         Ok(total.saturating_sub(2))
@@ -175,7 +169,7 @@ impl JointedBeam {
     /// [`CoreError::NoConvergence`].
     pub fn roots(&self, n: usize) -> CoreResult<Vec<f64>> {
         check_count(n)?;
-        let lo = LAMBDA_FLOOR;
+        let lo = (FLOOR_NU / self.l1.min(self.l2())).max(FLOOR_NU);
         if self.count_below(lo)? != 0 {
             return Err(CoreError::NoConvergence {
                 what: "root isolation (an elastic root lies below the search floor)",
@@ -442,7 +436,7 @@ pub fn check_count(n: usize) -> CoreResult<usize> {
 }
 
 fn check_stiffness(name: &'static str, v: f64, allowed: &'static str) -> CoreResult<f64> {
-    if v.is_finite() && v > 0.0 && v <= MAX_STIFFNESS {
+    if v.is_finite() && (MIN_STIFFNESS..=MAX_STIFFNESS).contains(&v) {
         Ok(v)
     } else {
         Err(CoreError::InvalidParameter {
@@ -451,6 +445,74 @@ fn check_stiffness(name: &'static str, v: f64, allowed: &'static str) -> CoreRes
             value: v,
         })
     }
+}
+
+/// Springs stiffer than this (scaled κ) are condensed first in the inertia count.
+const STIFF_SPRING: f64 = 1e2;
+
+/// Negative eigenvalue count of `members + springs`, each spring `(p, q, κ)` adding
+/// κ·(u_p − u_q)². A stiff spring's κ would swamp the O(1) entries (round-off ε·κ in every
+/// eigenvalue), so its DOF pair is rewritten as mean m = (u_p + u_q)/2 and difference
+/// d = u_p − u_q (a congruence: inertia unchanged) and d is condensed first — Haynsworth:
+/// In(K) = In(K_dd) + In(K_rr − K_rd K_dd⁻¹ K_dr), with K_dd ≈ κ positive definite.
+fn spring_assembly_negative_count(
+    members: M8,
+    springs: [(usize, usize, f64); 2],
+) -> CoreResult<usize> {
+    let mut t = M8::identity();
+    let mut k = members;
+    let mut stiff: Vec<usize> = Vec::with_capacity(2);
+    for &(p, q, kap) in &springs {
+        if kap > STIFF_SPRING {
+            // u_p = m + d/2, u_q = m − d/2 with m stored at p and d at q
+            t[(p, p)] = 1.0;
+            t[(p, q)] = 0.5;
+            t[(q, p)] = 1.0;
+            t[(q, q)] = -0.5;
+            stiff.push(q);
+        } else {
+            k[(p, p)] += kap;
+            k[(q, q)] += kap;
+            k[(p, q)] -= kap;
+            k[(q, p)] -= kap;
+        }
+    }
+    let mut kt = t.transpose() * k * t;
+    for &(_, q, kap) in &springs {
+        if kap > STIFF_SPRING {
+            kt[(q, q)] += kap;
+        }
+    }
+    let kt = (kt + kt.transpose()) * 0.5;
+    let fail = CoreError::NoConvergence {
+        what: "Wittrick-Williams dynamic-stiffness eigenvalues",
+    };
+    if stiff.is_empty() {
+        let eig = kt.try_symmetric_eigen(1e-15, 10_000).ok_or(fail)?;
+        return Ok(eig.eigenvalues.iter().filter(|&&e| e < 0.0).count());
+    }
+    let rest: Vec<usize> = (0..8).filter(|i| !stiff.contains(i)).collect();
+    let kdd = nalgebra::DMatrix::from_fn(stiff.len(), stiff.len(), |i, j| kt[(stiff[i], stiff[j])]);
+    let krd = nalgebra::DMatrix::from_fn(rest.len(), stiff.len(), |i, j| kt[(rest[i], stiff[j])]);
+    let krr = nalgebra::DMatrix::from_fn(rest.len(), rest.len(), |i, j| kt[(rest[i], rest[j])]);
+    let kdd_inv = kdd.clone().try_inverse().ok_or(fail.clone())?;
+    let schur = &krr - &krd * kdd_inv * krd.transpose();
+    let schur = (&schur + schur.transpose()) * 0.5;
+    let n_dd = kdd
+        .try_symmetric_eigen(1e-15, 10_000)
+        .ok_or(fail.clone())?
+        .eigenvalues
+        .iter()
+        .filter(|&&e| e < 0.0)
+        .count();
+    let n_rr = schur
+        .try_symmetric_eigen(1e-15, 10_000)
+        .ok_or(fail)?
+        .eigenvalues
+        .iter()
+        .filter(|&&e| e < 0.0)
+        .count();
+    Ok(n_dd + n_rr)
 }
 
 /// Number of clamped–clamped frequencies of a uniform member below ν = λℓ (roots of
