@@ -191,7 +191,13 @@ impl JointedBeam {
             }
         }
         let mut out = Vec::with_capacity(n + 2);
-        self.isolate(lo, 0, hi, c_hi, n, &mut out, 0)?;
+        // Fast path: sign changes of the determinant on a grid. If there are as many as the
+        // count proves roots, every cell holds exactly one simple root (a cell with r roots
+        // changes sign iff r is odd, so Σ[rᵢ odd] = Σ rᵢ forces every rᵢ ≤ 1).
+        if !self.grid_isolate(lo, hi, c_hi, &mut out)? {
+            out.clear();
+            self.isolate(lo, 0, hi, c_hi, n, &mut out, 0)?;
+        }
         out.truncate(n);
         if out.len() != n {
             return Err(CoreError::NoConvergence {
@@ -199,6 +205,38 @@ impl JointedBeam {
             });
         }
         Ok(out)
+    }
+
+    /// Grid scan of the determinant (cell width π/8 in λ); `Ok(false)` when the sign changes do
+    /// not account for all `total` roots below `hi` (then the caller isolates by counts).
+    fn grid_isolate(&self, lo: f64, hi: f64, total: usize, out: &mut Vec<f64>) -> CoreResult<bool> {
+        let cells = ((hi - lo) / (PI / 8.0)).ceil() as usize;
+        let h = (hi - lo) / cells as f64;
+        let mut a = lo;
+        let mut fa = self.determinant(a);
+        let mut brackets: Vec<(f64, f64, f64, f64)> = Vec::with_capacity(total + 1);
+        for j in 1..=cells {
+            let b = if j == cells { hi } else { lo + j as f64 * h };
+            let fb = self.determinant(b);
+            if fa == 0.0 || fb == 0.0 {
+                return Ok(false);
+            }
+            if fa.signum() != fb.signum() {
+                brackets.push((a, b, fa, fb));
+                if brackets.len() > total {
+                    return Ok(false);
+                }
+            }
+            a = b;
+            fa = fb;
+        }
+        if brackets.len() != total {
+            return Ok(false);
+        }
+        for (a, b, fa, fb) in brackets {
+            out.push(brent(|x| self.determinant(x), a, b, fa, fb)?);
+        }
+        Ok(true)
     }
 
     /// Recursively splits `[a, b]` (with counts `ca`, `cb`) until each piece holds one root.
@@ -276,13 +314,17 @@ impl JointedBeam {
             order.sort_by(|&p, &q| svd.singular_values[p].total_cmp(&svd.singular_values[q]));
             let mut group: Vec<V8> = (0..mult).map(|r| v_t.row(order[r]).transpose()).collect();
             // M-orthonormalise (Gram–Schmidt in the mass inner product)
+            let rules = [
+                segment_rule(self.l1, lam[i]),
+                segment_rule(self.l2(), lam[i]),
+            ];
             for r in 0..mult {
                 for s in 0..r {
-                    let p = self.mass_inner(lam[i], &group[r], &group[s]);
+                    let p = self.mass_inner(lam[i], &rules, &group[r], &group[s]);
                     let gs = group[s];
                     group[r] -= gs * p;
                 }
-                let nrm = self.mass_inner(lam[i], &group[r], &group[r]).sqrt();
+                let nrm = self.mass_inner(lam[i], &rules, &group[r], &group[r]).sqrt();
                 if !(nrm.is_finite() && nrm > 0.0) {
                     return Err(CoreError::NoConvergence {
                         what: "mode normalisation",
@@ -306,12 +348,13 @@ impl JointedBeam {
         Ok(set)
     }
 
-    /// ∫ φ_u φ_v dx over both segments for coefficient vectors u, v at root λ.
-    fn mass_inner(&self, lam: f64, u: &V8, v: &V8) -> f64 {
+    /// ∫ φ_u φ_v dx over both segments for coefficient vectors u, v at root λ, with the
+    /// quadrature rules of the two segments.
+    fn mass_inner(&self, lam: f64, rules: &[Vec<(f64, f64)>; 2], u: &V8, v: &V8) -> f64 {
         let mut acc = 0.0;
-        for (seg, len, off) in [(0usize, self.l1, 0usize), (1, self.l2(), 4)] {
-            let _ = seg;
-            for (s, w) in segment_rule(len, lam) {
+        for (seg, len) in [(0usize, self.l1), (1, self.l2())] {
+            let off = 4 * seg;
+            for &(s, w) in &rules[seg] {
                 let b = basis(lam, len, s, 0);
                 let fu: f64 = (0..4).map(|j| b[j] * u[off + j]).sum();
                 let fv: f64 = (0..4).map(|j| b[j] * v[off + j]).sum();
@@ -394,6 +437,27 @@ impl ModeSet {
         let b = basis(lam, len, s, deriv);
         (b[0] * c[off] + b[1] * c[off + 1] + b[2] * c[off + 2] + b[3] * c[off + 3])
             * lam.powi(deriv as i32)
+    }
+
+    /// (φ, φ′, φ″) of mode `i` on segment `seg` at local `s`, sharing one evaluation of the
+    /// basis (used by the Ritz quadrature).
+    #[inline]
+    pub(crate) fn segment_values012(&self, i: usize, seg: usize, s: f64) -> [f64; 3] {
+        let lam = self.lam[i];
+        let c = &self.coef[i];
+        let (len, off) = if seg == 0 {
+            (self.l1, 0)
+        } else {
+            (1.0 - self.l1, 4)
+        };
+        let (sn, cs) = (lam * s).sin_cos();
+        let e0 = (-lam * s).exp();
+        let e1 = (-lam * (len - s)).exp();
+        let (a, b, cc, d) = (c[off], c[off + 1], c[off + 2], c[off + 3]);
+        let v0 = a * sn + b * cs + cc * e0 + d * e1;
+        let v1 = a * cs - b * sn - cc * e0 + d * e1;
+        let v2 = -a * sn - b * cs + cc * e0 + d * e1;
+        [v0, v1 * lam, v2 * lam * lam]
     }
 
     /// Sign convention: the larger in magnitude of φ(0) and φ(1) is positive.

@@ -58,9 +58,7 @@ impl RitzModel {
             for (s, w) in segment_rule(len, lam_max) {
                 let x = offset + s;
                 for i in 0..n {
-                    phi[i] = modes.segment_value(i, seg, s, 0);
-                    dphi[i] = modes.segment_value(i, seg, s, 1);
-                    ddphi[i] = modes.segment_value(i, seg, s, 2);
+                    [phi[i], dphi[i], ddphi[i]] = modes.segment_values012(i, seg, s);
                 }
                 for i in 0..n {
                     for j in 0..=i {

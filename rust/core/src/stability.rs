@@ -19,7 +19,69 @@
 
 use crate::error::{CoreError, CoreResult};
 use crate::ritz::RitzModel;
-use faer::{c64, Mat};
+use faer::diag::Diag;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::evd;
+use faer::{c64, Mat, Par};
+
+/// Reusable buffers for repeated real eigenvalue problems of one size (faer's `evd_real`,
+/// sequential): no allocation per solve.
+pub struct EigenWorkspace {
+    a: Mat<f64>,
+    re: Diag<f64>,
+    im: Diag<f64>,
+    buf: MemBuffer,
+    out: Vec<c64>,
+}
+
+impl EigenWorkspace {
+    /// Workspace for n×n matrices.
+    pub fn new(n: usize) -> Self {
+        let req = evd::evd_scratch::<f64>(
+            n,
+            evd::ComputeEigenvectors::No,
+            evd::ComputeEigenvectors::No,
+            Par::Seq,
+            Default::default(),
+        );
+        Self {
+            a: Mat::zeros(n, n),
+            re: Diag::zeros(n),
+            im: Diag::zeros(n),
+            buf: MemBuffer::new(req),
+            out: Vec::with_capacity(n),
+        }
+    }
+
+    /// The matrix to fill before [`Self::solve`].
+    pub fn matrix_mut(&mut self) -> &mut Mat<f64> {
+        &mut self.a
+    }
+
+    /// Eigenvalues of the matrix (unsorted).
+    pub fn solve(&mut self, what: &'static str) -> CoreResult<&[c64]> {
+        if self.a.col_iter().any(|c| c.iter().any(|v| !v.is_finite())) {
+            return Err(CoreError::NoConvergence { what });
+        }
+        evd::evd_real(
+            self.a.as_ref(),
+            self.re.as_mut(),
+            self.im.as_mut(),
+            None,
+            None,
+            Par::Seq,
+            MemStack::new(&mut self.buf),
+            Default::default(),
+        )
+        .map_err(|_| CoreError::NoConvergence { what })?;
+        self.out.clear();
+        let (re, im) = (self.re.column_vector(), self.im.column_vector());
+        for k in 0..re.nrows() {
+            self.out.push(c64::new(re[k], im[k]));
+        }
+        Ok(&self.out)
+    }
+}
 
 /// Kind of the first instability.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -181,35 +243,50 @@ impl Dynamics {
 
     /// μ = ω² (undamped), sorted by real part then imaginary part.
     pub fn mu(&self, p0: f64) -> CoreResult<Vec<c64>> {
-        let mut ev =
-            self.system_matrix(p0)
-                .eigenvalues()
-                .map_err(|_| CoreError::NoConvergence {
-                    what: "eigenvalues of M^-1 K(P0)",
-                })?;
+        self.mu_with(p0, &mut EigenWorkspace::new(self.n()))
+    }
+
+    /// [`Self::mu`] with a caller-held workspace (no allocation beyond the result).
+    pub fn mu_with(&self, p0: f64, ws: &mut EigenWorkspace) -> CoreResult<Vec<c64>> {
+        let n = self.n();
+        {
+            let a = ws.matrix_mut();
+            for j in 0..n {
+                for i in 0..n {
+                    a[(i, j)] = self.a0[(i, j)] - p0 * self.ag[(i, j)] + p0 * self.af[(i, j)];
+                }
+            }
+        }
+        let mut ev = ws.solve("eigenvalues of M^-1 K(P0)")?.to_vec();
         sort_complex(&mut ev);
         Ok(ev)
     }
 
     /// Eigenvalues s of the first-order system `[[0, I], [−M⁻¹K, −M⁻¹C]]` (C = 0 if undamped).
     pub fn state_eigenvalues(&self, p0: f64) -> CoreResult<Vec<c64>> {
+        self.state_eigenvalues_with(p0, &mut EigenWorkspace::new(2 * self.n()))
+    }
+
+    /// [`Self::state_eigenvalues`] with a caller-held 2N workspace.
+    pub fn state_eigenvalues_with(&self, p0: f64, ws: &mut EigenWorkspace) -> CoreResult<Vec<c64>> {
         let n = self.n();
-        let a = self.system_matrix(p0);
-        let s = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
-            (true, true) => 0.0,
-            (true, false) => {
-                if i == j - n {
-                    1.0
-                } else {
-                    0.0
+        {
+            let s = ws.matrix_mut();
+            for j in 0..2 * n {
+                for i in 0..2 * n {
+                    s[(i, j)] = match (i < n, j < n) {
+                        (true, true) => 0.0,
+                        (true, false) => (i == j - n) as u8 as f64,
+                        (false, true) => {
+                            let (r, c) = (i - n, j);
+                            -(self.a0[(r, c)] - p0 * self.ag[(r, c)] + p0 * self.af[(r, c)])
+                        }
+                        (false, false) => self.ac.as_ref().map_or(0.0, |c| -c[(i - n, j - n)]),
+                    };
                 }
             }
-            (false, true) => -a[(i - n, j)],
-            (false, false) => self.ac.as_ref().map_or(0.0, |c| -c[(i - n, j - n)]),
-        });
-        s.eigenvalues().map_err(|_| CoreError::NoConvergence {
-            what: "eigenvalues of the first-order system",
-        })
+        }
+        Ok(ws.solve("eigenvalues of the first-order system")?.to_vec())
     }
 
     /// ω̄ = √μ / ω1(0), sorted by real part (Eq. 23).
@@ -236,8 +313,13 @@ struct Status {
 }
 
 impl Dynamics {
-    fn status_undamped(&self, p0: f64, n_mon: usize) -> CoreResult<(Status, Vec<c64>)> {
-        let mu = self.mu(p0)?;
+    fn status_undamped(
+        &self,
+        p0: f64,
+        n_mon: usize,
+        ws: &mut EigenWorkspace,
+    ) -> CoreResult<(Status, Vec<c64>)> {
+        let mu = self.mu_with(p0, ws)?;
         let n = mu.len();
         let scale = mu
             .iter()
@@ -278,9 +360,14 @@ impl Dynamics {
     }
 
     /// Monitored damped eigenvalues: one per mode (Im s ≥ 0), the `n_mon` lowest by |s|.
-    fn monitored_damped(&self, p0: f64, n_mon: usize) -> CoreResult<Vec<c64>> {
+    fn monitored_damped(
+        &self,
+        p0: f64,
+        n_mon: usize,
+        ws: &mut EigenWorkspace,
+    ) -> CoreResult<Vec<c64>> {
         let mut s: Vec<c64> = self
-            .state_eigenvalues(p0)?
+            .state_eigenvalues_with(p0, ws)?
             .into_iter()
             .filter(|z| z.im >= 0.0)
             .collect();
@@ -289,8 +376,13 @@ impl Dynamics {
         Ok(s)
     }
 
-    fn status_damped(&self, p0: f64, n_mon: usize) -> CoreResult<(Status, Vec<c64>)> {
-        let s = self.monitored_damped(p0, n_mon)?;
+    fn status_damped(
+        &self,
+        p0: f64,
+        n_mon: usize,
+        ws: &mut EigenWorkspace,
+    ) -> CoreResult<(Status, Vec<c64>)> {
+        let s = self.monitored_damped(p0, n_mon, ws)?;
         let w1 = self.omega1;
         let mut unstable = None;
         let mut worst = f64::NEG_INFINITY;
@@ -347,11 +439,12 @@ pub fn critical_force(model: &RitzModel, opts: &CriticalOptions) -> CoreResult<C
     let dyn_ = Dynamics::new(model, opts.damping.as_deref())?;
     let damped = opts.damping.is_some();
     let n_mon = opts.n_monitor;
-    let status = |p: f64| -> CoreResult<(Status, Vec<c64>)> {
+    let mut ws = EigenWorkspace::new(if damped { 2 * n } else { n });
+    let mut status = |p: f64| -> CoreResult<(Status, Vec<c64>)> {
         if damped {
-            dyn_.status_damped(p, n_mon)
+            dyn_.status_damped(p, n_mon, &mut ws)
         } else {
-            dyn_.status_undamped(p, n_mon)
+            dyn_.status_undamped(p, n_mon, &mut ws)
         }
     };
 
@@ -365,10 +458,10 @@ pub fn critical_force(model: &RitzModel, opts: &CriticalOptions) -> CoreResult<C
     let mut p_prev = 0.0;
     let mut ind_prev = s0.indicators;
     let mut p_stable = 0.0;
-    let mut h = 1.0_f64;
+    let mut h = 2.0_f64;
     let p_unstable;
     loop {
-        let h_max = 4.0_f64.max(0.04 * p_prev);
+        let h_max = 5.0 + 0.2 * p_prev;
         let h_min = 1e-3 * (1.0 + p_prev);
         h = h.clamp(h_min, h_max);
         let p = (p_prev + h).min(opts.p0_max);
