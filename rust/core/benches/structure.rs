@@ -1,10 +1,11 @@
 //! criterion benches of the structural core (issue 2): roots + Ritz assembly, one eigenvalue
 //! evaluation of M⁻¹K(P0), and the whole critical-force search, at N = 8 and N = 32, for the
 //! paper's case l1 = 0.2, kr = ks = 3000.
-use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use flexlv_core::modes::JointedBeam;
 use flexlv_core::ritz::RitzModel;
 use flexlv_core::stability::{critical_force, CriticalOptions, Dynamics, EigenWorkspace};
+use std::hint::black_box;
 
 fn structure(c: &mut Criterion) {
     let beam = JointedBeam::new(0.2, 3000.0, 3000.0).unwrap();
