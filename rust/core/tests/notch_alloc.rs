@@ -1,0 +1,62 @@
+//! Zero heap allocations per sample: a counting global allocator around the real-time calls.
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use flexlv_core::notch::{AdaptiveNotch, AdaptiveNotchConfig, NotchCoefficients, NotchState};
+
+struct Counting;
+static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn no_allocation_per_sample() {
+    let n = 100_000;
+    let input: Vec<f64> = (0..n)
+        .map(|i| (0.31 * i as f64).sin() + if i % 1000 == 5 { f64::NAN } else { 0.0 })
+        .collect();
+    let mut out = vec![0.0; n];
+    let mut alpha = vec![0.0; n];
+    let mut notch = AdaptiveNotch::new(AdaptiveNotchConfig::new(1000.0, 40.0, 10.0)).unwrap();
+    let c = NotchCoefficients::new(50.0, 10.0, 1000.0).unwrap();
+    let mut state = NotchState::default();
+
+    let before = ALLOCS.load(Ordering::SeqCst);
+    let mut acc = 0.0;
+    for &x in &input {
+        acc += notch.update(x);
+        acc += state.process(&notch.coefficients(), x);
+        acc += state.process(&c, x);
+    }
+    notch.process_block(&input, &mut out).unwrap();
+    notch
+        .process_block_recording(&input, &mut out, &mut alpha)
+        .unwrap();
+    state.process_block(&c, &input, &mut out).unwrap();
+    notch.retune(45.0).unwrap();
+    notch.reset();
+    acc += notch.frequency();
+    let after = ALLOCS.load(Ordering::SeqCst);
+
+    assert!(acc.is_finite() || acc.is_nan());
+    assert_eq!(after - before, 0, "heap allocations in the real-time path");
+    // the counter itself works
+    let v: Vec<u8> = Vec::with_capacity(10);
+    assert!(ALLOCS.load(Ordering::SeqCst) > after);
+    drop(v);
+}
