@@ -9,5 +9,7 @@ The numeric work runs in a Rust core (``flexlv._core``); this package is the pub
 """
 
 from flexlv._core import ConvergenceError, DivergenceError, __version__
+from flexlv.notch import AdaptiveNotch, NotchFilter, NotchTrackingResult, notch_coefficients
 
 __all__ = ["ConvergenceError", "DivergenceError", "__version__"]
+__all__ += ["AdaptiveNotch", "NotchFilter", "NotchTrackingResult", "notch_coefficients"]

@@ -1,7 +1,78 @@
-//! criterion benches of the `notch` stage (placeholder until its issue lands).
-use criterion::{criterion_group, criterion_main, Criterion};
+//! criterion benches of the `notch` stage: ns per sample of the fixed notch and of the FRLS
+//! adaptive update, one sample at a time (through `black_box`, as a control loop calls it) and
+//! over a 4096-sample block. Run: `cargo bench -p flexlv-core --bench notch`.
+use std::hint::black_box;
 
-fn placeholder(_c: &mut Criterion) {}
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
+use flexlv_core::notch::{AdaptiveNotch, AdaptiveNotchConfig, NotchCoefficients, NotchState};
 
-criterion_group!(benches, placeholder);
-criterion_main!(benches);
+const FS: f64 = 1000.0;
+const BLOCK: usize = 4096;
+
+fn signal(n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| {
+            let t = i as f64;
+            (2.0 * core::f64::consts::PI * 50.0 * t / FS).sin() + 0.3 * (1.713 * t).sin()
+        })
+        .collect()
+}
+
+fn benches(c: &mut Criterion) {
+    let x = signal(BLOCK);
+    let coeffs = NotchCoefficients::new(50.0, 10.0, FS).unwrap();
+    let cfg = AdaptiveNotchConfig::new(FS, 40.0, 10.0);
+
+    let mut g = c.benchmark_group("notch_sample");
+    g.throughput(Throughput::Elements(1));
+    let mut state = NotchState::default();
+    let mut i = 0usize;
+    g.bench_function("fixed", |b| {
+        b.iter(|| {
+            i = (i + 1) & (BLOCK - 1);
+            black_box(state.process(black_box(&coeffs), black_box(x[i])))
+        })
+    });
+    let mut notch = AdaptiveNotch::new(cfg).unwrap();
+    g.bench_function("adaptive", |b| {
+        b.iter(|| {
+            i = (i + 1) & (BLOCK - 1);
+            black_box(notch.update(black_box(x[i])))
+        })
+    });
+    g.finish();
+
+    let mut g = c.benchmark_group("notch_block4096");
+    g.throughput(Throughput::Elements(BLOCK as u64));
+    let mut out = vec![0.0; BLOCK];
+    let mut alpha = vec![0.0; BLOCK];
+    g.bench_function("fixed", |b| {
+        b.iter(|| {
+            state
+                .process_block(&coeffs, black_box(&x), &mut out)
+                .unwrap()
+        })
+    });
+    g.bench_function("adaptive", |b| {
+        b.iter(|| notch.process_block(black_box(&x), &mut out).unwrap())
+    });
+    g.bench_function("adaptive_recording", |b| {
+        b.iter(|| {
+            notch
+                .process_block_recording(black_box(&x), &mut out, &mut alpha)
+                .unwrap()
+        })
+    });
+    // from a fresh estimator each time (start transient included)
+    g.bench_function("adaptive_fresh", |b| {
+        b.iter_batched_ref(
+            || AdaptiveNotch::new(cfg).unwrap(),
+            |n| n.process_block(black_box(&x), &mut out).unwrap(),
+            BatchSize::SmallInput,
+        )
+    });
+    g.finish();
+}
+
+criterion_group!(notch_benches, benches);
+criterion_main!(notch_benches);

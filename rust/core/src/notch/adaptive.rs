@@ -191,7 +191,7 @@ impl AdaptiveNotch {
     /// One FRLS step on `x`; returns x notched with the updated α (see the type's recurrence).
     #[inline]
     pub fn update(&mut self, x: f64) -> f64 {
-        let ax = libm::fabs(x);
+        let ax = x.abs();
         if !(ax <= INPUT_LIMIT) {
             // module policy: NaN, ±∞ and |x| > INPUT_LIMIT are rejected, state untouched
             self.rejected += 1;
@@ -204,7 +204,7 @@ impl AdaptiveNotch {
         let alpha = c.alpha();
         let e = d + alpha * phi;
         let psi = phi - alpha * c.one_plus_beta() * self.psi1 - c.beta() * self.psi2;
-        if !(libm::fabs(e) <= STATE_LIMIT && libm::fabs(psi) <= STATE_LIMIT) {
+        if !(e.abs() <= STATE_LIMIT && psi.abs() <= STATE_LIMIT) {
             return self.restart(x);
         }
         let s = lam * self.level_sum + (1.0 - lam) * ax;

@@ -185,12 +185,12 @@ impl NotchState {
     /// unchanged and leaves the state untouched (module-level policy).
     #[inline]
     pub fn process(&mut self, c: &NotchCoefficients, x: f64) -> f64 {
-        if !(libm::fabs(x) <= INPUT_LIMIT) {
+        if !(x.abs() <= INPUT_LIMIT) {
             return x;
         }
         let (d, phi) = c.split(x, self.x1, self.x2, self.w1, self.w2);
         let mut w = d + c.alpha * phi;
-        if !(libm::fabs(w) <= STATE_LIMIT) {
+        if !(w.abs() <= STATE_LIMIT) {
             self.reset();
             w = x;
         }

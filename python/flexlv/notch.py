@@ -1,0 +1,349 @@
+"""Lattice notch filter and its real-time FRLS frequency tracker (paper Eq. 19-22, DESIGN.md §3).
+
+The notch is the lattice/all-pass form with the gain the paper omits,
+
+.. math::
+
+    H(z) = \\frac{1+\\beta}{2}\\,
+           \\frac{1 + 2\\alpha z^{-1} + z^{-2}}{1 + \\alpha(1+\\beta) z^{-1} + \\beta z^{-2}},
+    \\qquad \\alpha = -\\cos\\omega_0 T,\\quad
+    \\beta = \\frac{1-\\tan(\\Omega/2)}{1+\\tan(\\Omega/2)},\\quad \\Omega = 2\\pi\\,BW\\,T,
+
+identical to ``scipy.signal.iirnotch(f0, Q=f0/BW, fs)``.  :class:`AdaptiveNotch` estimates
+:math:`\\alpha` per sample by filtered recursive least squares with a forgetting factor; the
+recurrence runs in the Rust core (allocation-free, GIL released for long blocks).
+
+Non-finite input policy: a sample that is NaN, +-inf or beyond +-1e100 is passed through
+unchanged, the filter state is left untouched (the sample is skipped as if absent) and
+:attr:`AdaptiveNotch.rejected` counts it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from flexlv import _core
+
+__all__ = ["notch_coefficients", "NotchFilter", "AdaptiveNotch", "NotchTrackingResult"]
+
+
+def _real(name: str, value, *, positive: bool = False) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a real number, got {value!r}") from None
+    if not math.isfinite(v) or (positive and not v > 0):
+        allowed = "a finite number > 0" if positive else "a finite number"
+        raise ValueError(f"{name} = {v} is out of range; allowed: {allowed}")
+    return v
+
+
+def _block(x) -> np.ndarray:
+    arr = np.asarray(x)
+    if arr.ndim != 1:
+        raise ValueError(f"x must be a 1-D array of samples, got shape {arr.shape}")
+    if np.iscomplexobj(arr) or not (
+        np.issubdtype(arr.dtype, np.floating) or np.issubdtype(arr.dtype, np.integer)
+        or arr.dtype == bool
+    ):
+        raise ValueError(f"x must hold real numbers, got dtype {arr.dtype}")
+    return np.ascontiguousarray(arr, dtype=np.float64)
+
+
+def notch_coefficients(f0: float, bandwidth: float, fs: float) -> tuple[np.ndarray, np.ndarray]:
+    """Coefficients of the lattice notch (Eq. 19 with the (1+beta)/2 gain).
+
+    Parameters
+    ----------
+    f0 : float
+        Centre frequency in Hz, ``0 < f0 < fs/2``.
+    bandwidth : float
+        -3 dB width in Hz, ``0 < bandwidth < fs/2``.
+    fs : float
+        Sample rate in Hz, ``fs > 0``.
+
+    Returns
+    -------
+    b, a : ndarray, shape (3,)
+        Numerator ``(1+beta)/2 * [1, 2 alpha, 1]`` and denominator ``[1, alpha (1+beta), beta]``
+        for :func:`scipy.signal.lfilter`; equal to ``scipy.signal.iirnotch(f0, f0/bandwidth, fs)``.
+
+    Raises
+    ------
+    ValueError
+        Naming the parameter out of range.
+    """
+    b, a = _core.notch_coefficients(
+        _real("f0", f0), _real("bandwidth", bandwidth), _real("fs", fs)
+    )
+    return np.array(b), np.array(a)
+
+
+class NotchFilter:
+    """Fixed lattice notch with state carried over between blocks (like scipy's ``zi``).
+
+    Parameters
+    ----------
+    f0, bandwidth, fs : float
+        As in :func:`notch_coefficients`.
+    """
+
+    def __init__(self, f0: float, bandwidth: float, fs: float):
+        self.f0, self.bandwidth, self.fs = _real("f0", f0), _real("bandwidth", bandwidth), _real("fs", fs)
+        self._core = _core.NotchFilter(self.f0, self.bandwidth, self.fs)
+
+    @property
+    def b(self) -> np.ndarray:
+        """Numerator coefficients."""
+        return np.array(self._core.b)
+
+    @property
+    def a(self) -> np.ndarray:
+        """Denominator coefficients."""
+        return np.array(self._core.a)
+
+    def process(self, x) -> np.ndarray:
+        """Filter a block of samples; returns the notched block (same length)."""
+        return self._core.process(_block(x))
+
+    def reset(self) -> None:
+        """Zero the delay line."""
+        self._core.reset()
+
+    def __repr__(self) -> str:
+        return f"NotchFilter(f0={self.f0!r}, bandwidth={self.bandwidth!r}, fs={self.fs!r})"
+
+
+@dataclass(repr=False)
+class NotchTrackingResult:
+    """Recorded run of an :class:`AdaptiveNotch` (named arrays, like python-control's results).
+
+    Attributes
+    ----------
+    time : ndarray
+        Sample times in s, counted from the last reset.
+    input, output : ndarray
+        The samples fed to the filter and the notched samples.
+    frequency : ndarray
+        Frequency estimate in Hz after each sample.
+    fs : float
+        Sample rate in Hz.
+    """
+
+    time: np.ndarray
+    input: np.ndarray
+    output: np.ndarray
+    frequency: np.ndarray
+    fs: float
+
+    def __repr__(self) -> str:
+        n = len(self.time)
+        last = f", final estimate {self.frequency[-1]:.6g} Hz" if n else ""
+        return f"NotchTrackingResult({n} samples at fs={self.fs:g} Hz{last})"
+
+    def plot(self, ax=None, true_frequency=None):
+        """Plot the frequency estimate (and optionally the truth) above input and output.
+
+        Parameters
+        ----------
+        ax : sequence of two matplotlib Axes, optional
+            Where to draw; a new figure with two rows is made if omitted.
+        true_frequency : array_like or float, optional
+            The true frequency, drawn dashed for comparison.
+
+        Returns
+        -------
+        ax : ndarray of Axes
+        """
+        import matplotlib.pyplot as plt
+
+        if ax is None:
+            _, ax = plt.subplots(2, 1, sharex=True, figsize=(8, 5))
+        ax[0].plot(self.time, self.frequency, label="estimate")
+        if true_frequency is not None:
+            truth = np.broadcast_to(true_frequency, self.time.shape)
+            ax[0].plot(self.time, truth, "--", label="true")
+        ax[0].set_ylabel("frequency [Hz]")
+        ax[0].legend(loc="best")
+        ax[1].plot(self.time, self.input, lw=0.6, label="input")
+        ax[1].plot(self.time, self.output, lw=0.6, label="notched")
+        ax[1].set_xlabel("time [s]")
+        ax[1].legend(loc="best")
+        return np.asarray(ax)
+
+
+class AdaptiveNotch:
+    """Lattice notch whose centre is tracked by filtered RLS (paper Eq. 20-22).
+
+    Streaming: :meth:`process` may be called on consecutive blocks; the state carries over, and
+    the result is the same, bit for bit, as processing the whole signal at once.
+
+    Parameters
+    ----------
+    fs : float
+        Sample rate in Hz, ``fs > 0``.
+    f0 : float
+        Initial notch frequency in Hz, ``0 < f0 < fs/2``.
+    bandwidth : float
+        -3 dB width of the notch in Hz, ``0 < bandwidth < fs/2`` (fixed).
+    forgetting : float, default 0.998
+        RLS forgetting factor ``0 < forgetting < 1``; memory ~ ``1/(1-forgetting)`` samples.
+    p0 : float, default 1e-4
+        Initial covariance of the estimate (dimensionless: the regression is normalised by the
+        input level, so tracking does not depend on the signal's amplitude), ``p0 > 0``.
+    p_max : float, default 1e-2
+        Covariance upper bound against wind-up, ``p_max >= p0``.
+    f_min, f_max : float, default 0 and fs/2
+        Tracking band in Hz, ``0 <= f_min <= f0 <= f_max <= fs/2``; the estimate is clamped to it.
+    hold_level : float, default 0
+        Dead zone in input units: the estimate is frozen while the input level (exponentially
+        weighted mean ``|x|``) is at or below it. Set a few times above the noise level when the
+        notch can starve its own input (closed loop), so that the estimate holds.
+    record : bool, default False
+        Keep the input, output and per-sample frequency estimate for :meth:`result`.
+
+    Raises
+    ------
+    ValueError
+        Naming the parameter out of range.
+    """
+
+    def __init__(
+        self,
+        *,
+        fs: float,
+        f0: float,
+        bandwidth: float,
+        forgetting: float = 0.998,
+        p0: float = 1e-4,
+        p_max: float = 1e-2,
+        f_min: float = 0.0,
+        f_max: float | None = None,
+        hold_level: float = 0.0,
+        record: bool = False,
+    ):
+        fs = _real("fs", fs, positive=True)
+        self.fs = fs
+        self.f0 = _real("f0", f0)
+        self.bandwidth = _real("bandwidth", bandwidth)
+        self.forgetting = _real("forgetting", forgetting)
+        self.p0 = _real("p0", p0)
+        self.p_max = _real("p_max", p_max)
+        self.f_min = _real("f_min", f_min)
+        self.f_max = 0.5 * fs if f_max is None else _real("f_max", f_max)
+        self.hold_level = _real("hold_level", hold_level)
+        if not isinstance(record, (bool, np.bool_)):
+            raise ValueError(f"record must be True or False, got {record!r}")
+        self.record = bool(record)
+        self._core = _core.AdaptiveNotchCore(
+            fs, self.f0, self.bandwidth, self.forgetting, self.p0, self.p_max,
+            self.f_min, self.f_max, self.hold_level,
+        )
+        self._chunks: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
+
+    def process(self, x) -> np.ndarray:
+        """Filter a block, one FRLS update per sample.
+
+        Parameters
+        ----------
+        x : array_like, shape (n,)
+            Real samples (the sensed signal with the known rigid-body part removed, §3.3).
+
+        Returns
+        -------
+        ndarray, shape (n,)
+            The notched samples, each filtered with the estimate updated on it.
+        """
+        xs = _block(x)
+        y, alpha = self._core.process(xs, self.record)
+        if self.record:
+            self._chunks.append((xs.copy(), y, alpha))
+        return y
+
+    def update(self, x: float) -> float:
+        """Process one sample (the real-time call); returns the notched sample."""
+        y = self._core.update(float(x))
+        if self.record:
+            self._chunks.append((np.array([float(x)]), np.array([y]), np.array([self._core.alpha])))
+        return y
+
+    @property
+    def frequency(self) -> float:
+        """Current frequency estimate in Hz, ``arccos(-alpha) fs / (2 pi)``."""
+        return self._core.frequency
+
+    @property
+    def alpha(self) -> float:
+        """Current centre parameter alpha = -cos(2 pi f / fs)."""
+        return self._core.alpha
+
+    @property
+    def beta(self) -> float:
+        """Width parameter beta (fixed)."""
+        return self._core.beta
+
+    @property
+    def coefficients(self) -> tuple[np.ndarray, np.ndarray]:
+        """(b, a) of the current notch, for filtering another channel with scipy or NotchFilter."""
+        b, a = self._core.coefficients
+        return np.array(b), np.array(a)
+
+    @property
+    def covariance(self) -> float:
+        """Current (normalised) covariance of the estimate."""
+        return self._core.covariance
+
+    @property
+    def level(self) -> float:
+        """Current input level (exponentially weighted mean ``|x|``), compared with hold_level."""
+        return self._core.level
+
+    @property
+    def holding(self) -> bool:
+        """True while the dead zone freezes the estimate."""
+        return self._core.holding
+
+    @property
+    def rejected(self) -> int:
+        """Samples rejected (NaN, +-inf, beyond +-1e100) since construction or reset."""
+        return self._core.rejected
+
+    @property
+    def restarts(self) -> int:
+        """Delay-line restarts of the overflow guard since construction or reset (normally 0)."""
+        return self._core.restarts
+
+    @property
+    def recorded_frequency(self) -> np.ndarray:
+        """Per-sample frequency estimates in Hz since construction or reset (``record=True``)."""
+        return self.result().frequency
+
+    def result(self) -> NotchTrackingResult:
+        """Everything recorded since construction or the last reset (needs ``record=True``)."""
+        if not self.record:
+            raise ValueError("record must be True to collect a result; construct with record=True")
+        if self._chunks:
+            x, y, a = (np.concatenate(c) for c in zip(*self._chunks))
+            self._chunks = [(x, y, a)]
+        else:
+            x = y = a = np.empty(0)
+        f = np.arccos(-a) * self.fs / (2 * np.pi)
+        return NotchTrackingResult(np.arange(len(x)) / self.fs, x, y, f, self.fs)
+
+    def reset(self) -> None:
+        """Back to the initial state (estimate at f0, empty delay lines, recording cleared)."""
+        self._core.reset()
+        self._chunks = []
+
+    def retune(self, f0: float) -> None:
+        """Move the notch to ``f0`` Hz (``f_min <= f0 <= f_max``) and restart the estimator there."""
+        self._core.retune(_real("f0", f0))
+
+    def __repr__(self) -> str:
+        return (
+            f"AdaptiveNotch(fs={self.fs:g}, f0={self.f0:g}, bandwidth={self.bandwidth:g}, "
+            f"forgetting={self.forgetting:g}; frequency={self.frequency:.6g} Hz)"
+        )
