@@ -1,7 +1,9 @@
 """FRLS frequency tracking of the adaptive notch (paper Eq. 20-22, DESIGN.md §3).
 
-Independent oracle: `reference_notch`, a plain-Python transcription of the recurrence documented
-on `AdaptiveNotch` in the Rust core; the Rust filter must agree with it to round-off.
+Independent oracle: `reference_notch`, a plain-Python FRLS written in the textbook covariance
+form (k = P psi/(lam + P psi^2), P <- P/(lam + P psi^2)) with phi and psi evaluated straight from
+their definitions; the Rust core runs the information form (R = 1/P) with the products
+reordered for speed. The two must agree to round-off.
 """
 
 import math

@@ -6,6 +6,26 @@ use super::fixed::{alpha_from_frequency, beta_from_bandwidth, NotchCoefficients,
 use super::fixed::{INPUT_LIMIT, STATE_LIMIT};
 use crate::error::{check_open, CoreError, CoreResult};
 
+/// Upper bound of the information R = 1/P (so P ≥ 1e-300 can always grow back).
+const R_MAX: f64 = 1e300;
+
+/// `v.clamp(lo, hi)` for values that are nearly always inside: a predicted branch instead of
+/// min/max on the per-sample dependency chain (NaN goes the slow way and stays NaN).
+#[inline(always)]
+fn clamp_rare(v: f64, lo: f64, hi: f64) -> f64 {
+    if v >= lo && v <= hi {
+        v
+    } else {
+        clamp_slow(v, lo, hi)
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn clamp_slow(v: f64, lo: f64, hi: f64) -> f64 {
+    v.clamp(lo, hi)
+}
+
 /// Configuration of an [`AdaptiveNotch`]. Build with [`AdaptiveNotchConfig::new`] and override
 /// fields with struct-update syntax:
 /// `AdaptiveNotchConfig { forgetting: 0.999, ..AdaptiveNotchConfig::new(fs, f0, bw) }`.
@@ -113,15 +133,20 @@ impl AdaptiveNotchConfig {
 /// d(n) = x(n) + x(n−2) − β·w(n−2)             φ(n) = 2x(n−1) − (1+β)·w(n−1)
 /// e(n) = d(n) + α(n−1)·φ(n)                   a-priori notch output: the error to minimise
 /// ψ(n) = φ(n) − α(n−1)(1+β)·ψ(n−1) − β·ψ(n−2)  φ filtered by 1/B(z) (Eq. 20): ψ = ∂e/∂α
-/// s(n) = λ·s(n−1) + (1−λ)·|x(n)|,  c(n) = λ·c(n−1) + (1−λ)
-/// m̂(n) = s(n)/c(n)                            input level (bias-corrected mean |x|)
-/// if m̂(n) > hold_level:                        scalar RLS on ψ̃ = ψ/m̂, ẽ = e/m̂ (Eq. 22)
-///     D = λ·m̂² + P·ψ²,   α(n) = clamp(α(n−1) − P·ψ·e/D, α(f_min), α(f_max)),
-///     P ← clamp(P·m̂²/D, MIN_POSITIVE, p_max)
+/// s(n) = λ·s(n−1) + (1−λ)·|x(n)|,  c(n) = λ·c(n−1) + (1−λ),  m̂(n) = s(n)/c(n)
+///                                             input level (bias-corrected mean |x|)
+/// if m̂(n) > hold_level:                        scalar RLS on ψ̃ = ψ/m̂, ẽ = e/m̂ (Eq. 22),
+///     R(n) = clamp(λ·R(n−1) + ψ̃², 1/p_max, 1e300)        information form, R = 1/P
+///     α(n) = clamp(α(n−1) − ψ̃·ẽ / R(n), α(f_min), α(f_max))
 /// w(n) = d(n) + α(n)·φ(n)                       a-posteriori output, stored in the delay line
 /// y(n) = (1+β)/2 · w(n)                         returned
 /// ```
-/// (computed without dividing by c: D·c² = λs² + Pψ²c².)
+/// This is the usual covariance form k = Pψ̃/(λ + Pψ̃²), α ← α − k·ẽ, P ← P/(λ + Pψ̃²), rewritten
+/// for P = 1/R (since 1/P(n) = λ/P(n−1) + ψ̃²), which keeps the division off the recursion of P.
+/// For speed the products with α(n−1) are taken last: φ(n) = K − α(n−1)·M with
+/// K = 2x(n−1) − (1+β)·d(n−1), M = (1+β)·φ(n−1) (since w(n−1) = d(n−1) + α(n−1)·φ(n−1)), and
+/// ψ(n) = F − α(n−1)·G with F = K − β·ψ(n−2), G = M + (1+β)·ψ(n−1): the same numbers up to
+/// round-off, and a dependency chain α(n−1) → α(n) of about 40 cycles.
 ///
 /// * Sign: e = d + α·φ grows with α along ψ, so the Gauss–Newton step is α − k·e (descent on
 ///   e²). The filtered ψ is the exact derivative of the notch output with respect to α (the
@@ -133,13 +158,12 @@ impl AdaptiveNotchConfig {
 ///   defaults track a tone of any amplitude alike (an RLS without it converges at a speed set by
 ///   P(0)·amplitude²).
 /// * Bounded: α is clamped to the tracking band (hence |α| ≤ ALPHA_MAX: poles inside the unit
-///   circle); P ≤ p_max stops covariance wind-up; P ≥ the smallest normal f64 lets it always
-///   recover.
+///   circle); P ≤ p_max stops covariance wind-up; P ≥ 1e-300 lets it always recover.
 /// * Holding when starved: in a closed loop the notch removes the very signal it estimates from;
 ///   once the bending decays only sensor noise is left and a normalised estimator would wander in
 ///   it. The dead zone (`hold_level`, in input units) freezes α and P while the input level is
-///   below it, so the estimate holds until the signal returns. Only the user knows the noise
-///   level, hence the default 0 (off).
+///   at or below it, so the estimate holds until the signal returns. Only the user knows the
+///   noise level, hence the default 0 (off).
 /// * Non-finite input follows the module policy (rejected, state untouched, counted).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AdaptiveNotch {
@@ -148,11 +172,16 @@ pub struct AdaptiveNotch {
     state: NotchState,
     alpha_lo: f64,
     alpha_hi: f64,
-    /// covariance P of α (normalised)
-    p: f64,
+    /// information R = 1/P of the (normalised) α estimate
+    r: f64,
+    /// 1/p_max
+    r_min: f64,
     /// ψ(n−1), ψ(n−2)
     psi1: f64,
     psi2: f64,
+    /// d(n−1), φ(n−1)
+    d1: f64,
+    phi1: f64,
     /// s(n): exponentially weighted sum of |x|
     level_sum: f64,
     /// c(n) = 1 − λⁿ: its weight
@@ -176,9 +205,12 @@ impl AdaptiveNotch {
             state: NotchState::default(),
             alpha_lo,
             alpha_hi,
-            p: cfg.p0,
+            r: 1.0 / cfg.p0,
+            r_min: 1.0 / cfg.p_max,
             psi1: 0.0,
             psi2: 0.0,
+            d1: 0.0,
+            phi1: 0.0,
             level_sum: 0.0,
             level_norm: 0.0,
             rejected: 0,
@@ -189,7 +221,7 @@ impl AdaptiveNotch {
     }
 
     /// One FRLS step on `x`; returns x notched with the updated α (see the type's recurrence).
-    #[inline]
+    #[inline(always)]
     pub fn update(&mut self, x: f64) -> f64 {
         let ax = x.abs();
         if !(ax <= INPUT_LIMIT) {
@@ -198,50 +230,63 @@ impl AdaptiveNotch {
             return x;
         }
         let c = self.coeffs;
-        let lam = self.cfg.forgetting;
-        let (x1, x2, w1, w2) = self.state.delays();
-        let (d, phi) = c.split(x, x1, x2, w1, w2);
+        let (lam, beta, ob) = (self.cfg.forgetting, c.beta(), c.one_plus_beta());
         let alpha = c.alpha();
+        let (x1, x2, _, w2) = self.state.delays();
+        // Terms free of α(n−1) first, so that the chain α(n−1) → α(n) stays short:
+        // φ = K − α·M and ψ = F − α·G with K, M, F, G known before α(n−1) is.
+        let d = x + x2 - beta * w2;
+        let k = 2.0 * x1 - ob * self.d1;
+        let m = ob * self.phi1;
+        let f = k - beta * self.psi2;
+        let g = m + ob * self.psi1;
+        let phi = k - alpha * m;
         let e = d + alpha * phi;
-        let psi = phi - alpha * c.one_plus_beta() * self.psi1 - c.beta() * self.psi2;
+        let psi = f - alpha * g;
         if !(e.abs() <= STATE_LIMIT && psi.abs() <= STATE_LIMIT) {
             return self.restart(x);
         }
         let s = lam * self.level_sum + (1.0 - lam) * ax;
         let cn = lam * self.level_norm + (1.0 - lam);
-        let (mut alpha_new, mut p_new) = (alpha, self.p);
+        let (mut alpha_new, mut r_new) = (alpha, self.r);
         // m̂ = s/c > hold_level, without the division
         if s > self.cfg.hold_level * cn {
-            let c2 = cn * cn;
-            let pp = self.p * psi;
-            let inv = 1.0 / (lam * s * s + pp * psi * c2);
-            let a = alpha - pp * c2 * inv * e;
-            // not finite only if s² or P·ψ² under/overflowed: skip that step
+            let inv_level = cn / s;
+            let q = inv_level * inv_level; // 1/m̂²
+            let psi_q = f * q - alpha * (g * q); // ψ/m̂²
+            let r = clamp_rare(lam * self.r + psi * psi_q, self.r_min, R_MAX);
+            let a = alpha - psi_q * e / r;
+            // not finite only if 1/m̂² or ψ̃² overflowed (extreme inputs): skip that step
             if a.is_finite() {
-                alpha_new = a.clamp(self.alpha_lo, self.alpha_hi);
-                p_new = (self.p * s * s * inv).clamp(f64::MIN_POSITIVE, self.cfg.p_max);
+                alpha_new = clamp_rare(a, self.alpha_lo, self.alpha_hi);
+                r_new = r;
             }
         }
         let w = d + alpha_new * phi;
         self.state.push(x, w);
         self.psi2 = self.psi1;
         self.psi1 = psi;
+        self.d1 = d;
+        self.phi1 = phi;
         self.level_sum = s;
         self.level_norm = cn;
-        self.p = p_new;
+        self.r = r_new;
         self.coeffs = c.with_alpha(alpha_new);
         c.gain() * w
     }
 
     /// Last line of defence (see [`STATE_LIMIT`]): clear the delay lines, keep α, restart P at p0.
+    /// (Inlined on purpose: an out-of-line call taking `&mut self` would pin the whole state to
+    /// memory in the block loop.)
     #[cold]
-    #[inline(never)]
     fn restart(&mut self, x: f64) -> f64 {
         self.restarts += 1;
         self.state.reset();
         self.psi1 = 0.0;
         self.psi2 = 0.0;
-        self.p = self.cfg.p0;
+        self.phi1 = 0.0;
+        self.d1 = x;
+        self.r = 1.0 / self.cfg.p0;
         self.state.push(x, x);
         self.coeffs.gain() * x
     }
@@ -254,9 +299,12 @@ impl AdaptiveNotch {
                 reason: "output must have the same length as input",
             });
         }
+        // a local copy keeps the state in registers across the loop
+        let mut me = *self;
         for (y, &x) in output.iter_mut().zip(input) {
-            *y = self.update(x);
+            *y = me.update(x);
         }
+        *self = me;
         Ok(())
     }
 
@@ -274,10 +322,12 @@ impl AdaptiveNotch {
                 reason: "output and alpha must have the same length as input",
             });
         }
+        let mut me = *self;
         for ((y, a), &x) in output.iter_mut().zip(alpha.iter_mut()).zip(input) {
-            *y = self.update(x);
-            *a = self.coeffs.alpha();
+            *y = me.update(x);
+            *a = me.coeffs.alpha();
         }
+        *self = me;
         Ok(())
     }
 
@@ -296,7 +346,7 @@ impl AdaptiveNotch {
     /// Current covariance P of the α estimate (normalised by the input level, dimensionless).
     #[inline]
     pub fn covariance(&self) -> f64 {
-        self.p
+        1.0 / self.r
     }
 
     /// Current input level m̂ (bias-corrected exponentially weighted mean |x|; 0 before any
@@ -340,9 +390,11 @@ impl AdaptiveNotch {
             alpha_from_frequency(self.cfg.f0, self.cfg.fs).clamp(self.alpha_lo, self.alpha_hi);
         self.coeffs = self.coeffs.with_alpha(alpha);
         self.state.reset();
-        self.p = self.cfg.p0;
+        self.r = 1.0 / self.cfg.p0;
         self.psi1 = 0.0;
         self.psi2 = 0.0;
+        self.d1 = 0.0;
+        self.phi1 = 0.0;
         self.level_sum = 0.0;
         self.level_norm = 0.0;
         self.rejected = 0;
@@ -362,7 +414,7 @@ impl AdaptiveNotch {
         }
         let alpha = alpha_from_frequency(f0, self.cfg.fs).clamp(self.alpha_lo, self.alpha_hi);
         self.coeffs = self.coeffs.with_alpha(alpha);
-        self.p = self.cfg.p0;
+        self.r = 1.0 / self.cfg.p0;
         Ok(())
     }
 }

@@ -44,6 +44,8 @@ pub struct NotchCoefficients {
     beta: f64,
     /// 1 + β
     one_plus_beta: f64,
+    /// α(1 + β), the first denominator coefficient
+    a1: f64,
     /// (1 + β)/2, the gain that makes H(1) = H(−1) = 1
     gain: f64,
 }
@@ -97,6 +99,7 @@ impl NotchCoefficients {
             alpha,
             beta,
             one_plus_beta,
+            a1: alpha * one_plus_beta,
             gain: 0.5 * one_plus_beta,
         }
     }
@@ -104,7 +107,11 @@ impl NotchCoefficients {
     /// Same width, new centre α (caller guarantees |α| ≤ ALPHA_MAX).
     #[inline]
     pub(crate) fn with_alpha(self, alpha: f64) -> Self {
-        Self { alpha, ..self }
+        Self {
+            alpha,
+            a1: alpha * self.one_plus_beta,
+            ..self
+        }
     }
 
     /// Centre parameter α = −cos(ω₀T).
@@ -145,16 +152,7 @@ impl NotchCoefficients {
 
     /// Denominator a = [1, α(1+β), β] (scipy's `a`).
     pub fn a(&self) -> [f64; 3] {
-        [1.0, self.alpha * self.one_plus_beta, self.beta]
-    }
-
-    /// The unscaled notch output w(n) = A(z)/B(z)·x, written linear in α (DESIGN.md §3):
-    /// w(n) = d(n) + α·φ(n) with d(n) = x(n) + x(n−2) − β·w(n−2), φ(n) = 2x(n−1) − (1+β)·w(n−1).
-    #[inline(always)]
-    pub(crate) fn split(&self, x: f64, x1: f64, x2: f64, w1: f64, w2: f64) -> (f64, f64) {
-        let d = x + x2 - self.beta * w2;
-        let phi = 2.0 * x1 - self.one_plus_beta * w1;
-        (d, phi)
+        [1.0, self.a1, self.beta]
     }
 
     #[inline(always)]
@@ -163,11 +161,24 @@ impl NotchCoefficients {
     }
 }
 
+/// The delay line restarted from zero with the sample `x` (the [`STATE_LIMIT`] guard). Out of
+/// line and pure, so that the per-sample path keeps a plain predicted branch.
+#[cold]
+#[inline(never)]
+pub(crate) fn restarted(x: f64) -> NotchState {
+    NotchState {
+        x1: x,
+        x2: 0.0,
+        w1: x,
+        w2: 0.0,
+    }
+}
+
 /// Delay line of one notch channel (direct form I on the unscaled output w = A/B·x).
 ///
-/// Recurrence, per sample:
+/// Recurrence, per sample (the product with w(n−1) last, for a short dependency chain):
 /// ```text
-/// w(n) = x(n) + x(n−2) − β·w(n−2) + α·[2x(n−1) − (1+β)·w(n−1)]
+/// w(n) = [x(n) + x(n−2) + 2α·x(n−1) − β·w(n−2)] − α(1+β)·w(n−1)
 /// y(n) = (1+β)/2 · w(n)
 /// ```
 /// The coefficients may change between samples (they do in the adaptive notch); the state stays
@@ -188,14 +199,14 @@ impl NotchState {
         if !(x.abs() <= INPUT_LIMIT) {
             return x;
         }
-        let (d, phi) = c.split(x, self.x1, self.x2, self.w1, self.w2);
-        let mut w = d + c.alpha * phi;
-        if !(w.abs() <= STATE_LIMIT) {
-            self.reset();
-            w = x;
+        let w = ((x + self.x2) + 2.0 * c.alpha * self.x1 - c.beta * self.w2) - c.a1 * self.w1;
+        if w.abs() <= STATE_LIMIT {
+            self.push(x, w);
+            c.gain * w
+        } else {
+            *self = restarted(x);
+            c.gain * x
         }
-        self.push(x, w);
-        c.gain * w
     }
 
     /// Filter a block: `output[i]` = process(input[i]). Lengths must match.
@@ -211,9 +222,12 @@ impl NotchState {
                 reason: "output must have the same length as input",
             });
         }
+        // a local copy keeps the delay line in registers across the loop
+        let mut s = *self;
         for (y, &x) in output.iter_mut().zip(input) {
-            *y = self.process(c, x);
+            *y = s.process(c, x);
         }
+        *self = s;
         Ok(())
     }
 

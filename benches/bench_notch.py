@@ -1,0 +1,94 @@
+"""Samples per second of flexlv's adaptive notch against plain-Python and scipy baselines.
+
+Runs side by side on a 10**6-sample block (a 50 Hz tone in 10 dB noise, fs = 1 kHz):
+
+* ``flexlv.AdaptiveNotch.process``   - the Rust FRLS notch, one update per sample;
+* a per-sample Python FRLS loop       - the same recurrence written in plain Python (the baseline
+  an engineer writes without flexlv; checked to give the same output);
+* ``scipy.signal.lfilter``            - a *fixed* notch: the non-adaptive floor (C, vectorised);
+* ``flexlv.NotchFilter.process``      - flexlv's fixed notch, for the same comparison.
+
+Median of repeated runs (the machine is a noisy shared 2-core box); ratios printed.
+Run: ``.venv/bin/python benches/bench_notch.py``.
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+import time
+
+import numpy as np
+from scipy import signal
+
+from flexlv import AdaptiveNotch, NotchFilter
+
+FS, F, BW, N = 1000.0, 50.0, 10.0, 1_000_000
+N_PY = 200_000  # the Python loop runs on a 2e5-sample prefix (rate is per sample)
+
+
+def python_frls(x, fs, f0, bw, lam=0.998, p0=1e-4, p_max=1e-2):
+    """Plain per-sample Python FRLS lattice notch (same recurrence as flexlv)."""
+    t = math.tan(math.pi * bw / fs)
+    beta = (1 - t) / (1 + t)
+    amax = 1 - 1e-6
+    alpha = -math.cos(2 * math.pi * f0 / fs)
+    p = p0
+    x1 = x2 = w1 = w2 = s1 = s2 = level = norm = 0.0
+    out = np.empty(len(x))
+    for n, xn in enumerate(x.tolist()):
+        d = xn + x2 - beta * w2
+        phi = 2 * x1 - (1 + beta) * w1
+        e = d + alpha * phi
+        psi = phi - alpha * (1 + beta) * s1 - beta * s2
+        level = lam * level + (1 - lam) * abs(xn)
+        norm = lam * norm + (1 - lam)
+        m2 = (level / norm) ** 2
+        den = lam * m2 + p * psi * psi
+        alpha = min(max(alpha - p * psi * e / den, -amax), amax)
+        p = min(max(p * m2 / den, 2.2250738585072014e-308), p_max)
+        w = d + alpha * phi
+        x2, x1, w2, w1, s2, s1 = x1, xn, w1, w, s1, psi
+        out[n] = (1 + beta) / 2 * w
+    return out
+
+
+def median_time(fn, repeat):
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def main():
+    rng = np.random.default_rng(0)
+    t = np.arange(N) / FS
+    x = np.sin(2 * np.pi * F * t) + rng.normal(0, math.sqrt(0.05), N)
+    b, a = signal.iirnotch(F, F / BW, FS)
+
+    # same algorithm, same numbers
+    y_rust = AdaptiveNotch(fs=FS, f0=35.0, bandwidth=BW).process(x[:20_000])
+    y_py = python_frls(x[:20_000], FS, 35.0, BW)
+    agree = float(np.max(np.abs(y_rust - y_py)))
+
+    rust = median_time(lambda: AdaptiveNotch(fs=FS, f0=35.0, bandwidth=BW).process(x), 7)
+    py = median_time(lambda: python_frls(x[:N_PY], FS, 35.0, BW), 3) * (N / N_PY)
+    lf = median_time(lambda: signal.lfilter(b, a, x), 7)
+    fixed = median_time(lambda: NotchFilter(F, BW, FS).process(x), 7)
+
+    rate = {k: N / v for k, v in
+            {"flexlv AdaptiveNotch": rust, "python FRLS loop": py,
+             "scipy lfilter (fixed)": lf, "flexlv NotchFilter (fixed)": fixed}.items()}
+    print(f"block of {N:.0e} samples, median of repeated runs; python loop timed on {N_PY:.0e}")
+    print(f"flexlv vs python loop: max |difference| of outputs on 2e4 samples = {agree:.2e}")
+    for k, v in rate.items():
+        print(f"  {k:28s} {v / 1e6:8.2f} Msamples/s   {1e9 / v:8.1f} ns/sample")
+    print(f"ratio flexlv adaptive / python FRLS loop : {rate['flexlv AdaptiveNotch'] / rate['python FRLS loop']:8.1f}x")
+    print(f"ratio flexlv adaptive / scipy lfilter    : {rate['flexlv AdaptiveNotch'] / rate['scipy lfilter (fixed)']:8.2f}x")
+    print(f"ratio flexlv fixed    / scipy lfilter    : {rate['flexlv NotchFilter (fixed)'] / rate['scipy lfilter (fixed)']:8.2f}x")
+
+
+if __name__ == "__main__":
+    main()
