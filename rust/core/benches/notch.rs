@@ -3,7 +3,7 @@
 //! over a 4096-sample block. Run: `cargo bench -p flexlv-core --bench notch`.
 use std::hint::black_box;
 
-use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
+use criterion::{criterion_group, BatchSize, Criterion, Throughput};
 use flexlv_core::notch::{AdaptiveNotch, AdaptiveNotchConfig, NotchCoefficients, NotchState};
 
 const FS: f64 = 1000.0;
@@ -74,5 +74,38 @@ fn benches(c: &mut Criterion) {
     g.finish();
 }
 
+/// Best of many 4096-sample blocks: on a shared, loaded machine the fastest block is the one
+/// that ran on an otherwise idle core (criterion's estimates include the time-slicing).
+fn best_of_blocks() {
+    let x = signal(BLOCK);
+    let mut out = vec![0.0; BLOCK];
+    let coeffs = NotchCoefficients::new(50.0, 10.0, FS).unwrap();
+    let mut state = NotchState::default();
+    let mut notch = AdaptiveNotch::new(AdaptiveNotchConfig::new(FS, 40.0, 10.0)).unwrap();
+    let (mut fixed, mut adaptive) = (f64::MAX, f64::MAX);
+    for _ in 0..2000 {
+        let t = std::time::Instant::now();
+        state
+            .process_block(&coeffs, black_box(&x), &mut out)
+            .unwrap();
+        fixed = fixed.min(t.elapsed().as_secs_f64());
+        let t = std::time::Instant::now();
+        notch.process_block(black_box(&x), &mut out).unwrap();
+        adaptive = adaptive.min(t.elapsed().as_secs_f64());
+        black_box(&out);
+    }
+    let ns = |t: f64| t * 1e9 / BLOCK as f64;
+    println!(
+        "notch best of 2000 blocks of {BLOCK}: fixed {:.2} ns/sample, adaptive {:.2} ns/sample",
+        ns(fixed),
+        ns(adaptive)
+    );
+}
+
 criterion_group!(notch_benches, benches);
-criterion_main!(notch_benches);
+
+fn main() {
+    notch_benches();
+    best_of_blocks();
+    Criterion::default().configure_from_args().final_summary();
+}
