@@ -197,3 +197,17 @@ def test_reset_retune_and_result():
     n.retune(48.0)
     assert n.frequency == pytest.approx(48.0, abs=1e-9)
     assert "AdaptiveNotch(" in repr(n)
+
+
+def test_tracking_study_for_the_paper_run(tmp_path):
+    from flexlv.notch import tracking_study
+
+    s = tracking_study(tmp_path)
+    assert s["tone_10db_worst_rel_error_last_half"] < 0.002
+    assert s["tone_10db_settle_samples"] < 1000
+    assert s["step_settle_samples"] < 4000
+    assert 0.0 < s["chirp_mean_lag_hz"] < 0.5
+    assert s["starved_held_worst_rel_error"] < 0.002 < s["starved_free_worst_rel_error"]
+    assert (tmp_path / "notch_tracking.png").stat().st_size > 10_000
+    with pytest.raises(ValueError, match="^f "):
+        tracking_study(f=450.0)

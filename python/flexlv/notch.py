@@ -22,12 +22,19 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
 from flexlv import _core
 
-__all__ = ["notch_coefficients", "NotchFilter", "AdaptiveNotch", "NotchTrackingResult"]
+__all__ = [
+    "notch_coefficients",
+    "NotchFilter",
+    "AdaptiveNotch",
+    "NotchTrackingResult",
+    "tracking_study",
+]
 
 
 def _real(name: str, value, *, positive: bool = False) -> float:
@@ -347,3 +354,100 @@ class AdaptiveNotch:
             f"AdaptiveNotch(fs={self.fs:g}, f0={self.f0:g}, bandwidth={self.bandwidth:g}, "
             f"forgetting={self.forgetting:g}; frequency={self.frequency:.6g} Hz)"
         )
+
+
+def tracking_study(
+    out: str | Path | None = None,
+    *,
+    fs: float = 1000.0,
+    f: float = 50.0,
+    bandwidth: float = 10.0,
+    forgetting: float = 0.998,
+    seed: int = 0,
+) -> dict:
+    """The standard tracking scenarios of the adaptive notch, for ``flexlv paper``.
+
+    Four runs at sample rate ``fs``: a tone at ``f`` in 10 dB SNR white noise from a start 30 %
+    below; a step ``f -> 1.2 f``; a chirp ``0.8 f -> 1.2 f`` in 40 s; and a starved input (the
+    tone vanishes, sensor noise of std 1e-3 remains) with and without the dead zone.
+
+    Parameters
+    ----------
+    out : path, optional
+        Folder for ``notch_tracking.png`` (created); no figure if omitted.
+    fs, f, bandwidth, forgetting : float
+        Sample rate, tone frequency, notch width (Hz) and RLS forgetting factor.
+    seed : int
+        Seed of the noise.
+
+    Returns
+    -------
+    dict
+        JSON-serialisable numbers: settling samples (to 0.2 %), worst relative errors, chirp lag.
+    """
+    fs, f = _real("fs", fs, positive=True), _real("f", f, positive=True)
+    if not f < fs / 2.4:
+        raise ValueError(f"f = {f} is out of range; allowed: 0 < f < fs/2.4 (the step goes to 1.2 f)")
+    rng = np.random.default_rng(seed)
+    sigma = math.sqrt(0.05)  # 10 dB SNR for a unit tone
+
+    def run(x, f0, **kw):
+        n = AdaptiveNotch(fs=fs, f0=f0, bandwidth=bandwidth, forgetting=forgetting, record=True, **kw)
+        n.process(x)
+        return n.result()
+
+    n1 = int(20 * fs)
+    t = np.arange(n1) / fs
+    tone = run(np.sin(2 * np.pi * f * t) + rng.normal(0, sigma, n1), 0.7 * f)
+    err = np.abs(tone.frequency - f) / f
+    step_x = np.concatenate([np.sin(2 * np.pi * f * t[: n1 // 2]), np.sin(2 * np.pi * 1.2 * f * t[: n1 // 2])])
+    step = run(step_x + rng.normal(0, sigma, n1), 0.7 * f)
+    step_true = np.where(np.arange(n1) < n1 // 2, f, 1.2 * f)
+    n3 = int(40 * fs)
+    t3 = np.arange(n3) / fs
+    rate = 0.4 * f / 40.0
+    chirp_true = 0.8 * f + rate * t3
+    chirp = run(np.sin(2 * np.pi * (0.8 * f * t3 + 0.5 * rate * t3**2)) + rng.normal(0, sigma, n3), 0.7 * f)
+    lag = (chirp.frequency - chirp_true)[int(2 * fs):]
+    starved_x = np.concatenate([np.sin(2 * np.pi * f * t[: n1 // 2]) + rng.normal(0, 0.1, n1 // 2),
+                                rng.normal(0, 1e-3, 3 * n1 // 2)])
+    held = run(starved_x, 0.8 * f, hold_level=0.01)
+    free = run(starved_x, 0.8 * f)
+    after = slice(n1 // 2, None)
+    summary = {
+        "fs": fs, "f": f, "bandwidth": bandwidth, "forgetting": forgetting,
+        "tone_10db_settle_samples": int(np.argmax(err < 0.002)),
+        "tone_10db_worst_rel_error_last_half": float(err[n1 // 2:].max()),
+        "step_settle_samples": int(np.argmax(np.abs(step.frequency[n1 // 2:] - 1.2 * f) < 0.002 * 1.2 * f)),
+        "chirp_mean_lag_hz": float(-lag.mean()),
+        "chirp_worst_error_hz": float(np.abs(lag).max()),
+        "starved_held_worst_rel_error": float(np.abs(held.frequency[after] - f).max() / f),
+        "starved_free_worst_rel_error": float(np.abs(free.frequency[after] - f).max() / f),
+    }
+    if out is not None:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        out = Path(out)
+        out.mkdir(parents=True, exist_ok=True)
+        fig, ax = plt.subplots(2, 2, figsize=(10, 6), sharey=False)
+        for a, (title, r, truth) in zip(ax.flat, [
+            ("tone in 10 dB noise, start 30 % low", tone, f),
+            ("frequency step", step, step_true),
+            ("slow chirp", chirp, chirp_true),
+            ("starved input: hold_level=0.01 vs 0", held, f),
+        ]):
+            a.plot(r.time, r.frequency, label="estimate")
+            a.plot(r.time, np.broadcast_to(truth, r.time.shape), "--", label="true")
+            a.set_title(title, fontsize=9)
+            a.set_xlabel("time [s]")
+            a.set_ylabel("frequency [Hz]")
+        ax[1, 1].plot(free.time, free.frequency, lw=0.7, label="no dead zone")
+        ax[1, 1].legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(out / "notch_tracking.png", dpi=120)
+        plt.close(fig)
+        summary["figure"] = str(out / "notch_tracking.png")
+    return summary
