@@ -19,15 +19,10 @@ from flexlv.structure import (
     critical_force_points,
 )
 
-__all__ = [
-    "ConvergenceError",
-    "DivergenceError",
-    "__version__",
-    "JointedBeam",
-    "Modes",
-    "RitzModel",
-    "CriticalForce",
-    "FrequencySweep",
-    "Convergence",
-    "critical_force_points",
-]
+__all__ = ["ConvergenceError", "DivergenceError", "__version__"]
+__all__ += ["JointedBeam", "Modes", "RitzModel", "CriticalForce", "FrequencySweep", "Convergence"]
+__all__ += ["critical_force_points"]
+
+from flexlv.notch import AdaptiveNotch, NotchFilter, NotchTrackingResult, notch_coefficients
+
+__all__ += ["AdaptiveNotch", "NotchFilter", "NotchTrackingResult", "notch_coefficients"]
