@@ -2,6 +2,10 @@
 
 import os
 
+# Before numpy loads: the tests' dense eigenproblems are small, and a multi-threaded BLAS on a
+# shared 2-core machine makes a 120×120 eigvals ~100× slower than one thread.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 from hypothesis import HealthCheck, settings
 
 settings.register_profile(

@@ -9,5 +9,12 @@ The numeric work runs in a Rust core (``flexlv._core``); this package is the pub
 """
 
 from flexlv._core import ConvergenceError, DivergenceError, __version__
+from flexlv.fem import FiniteElementBeam, FiniteElementCritical
 
-__all__ = ["ConvergenceError", "DivergenceError", "__version__"]
+__all__ = [
+    "ConvergenceError",
+    "DivergenceError",
+    "FiniteElementBeam",
+    "FiniteElementCritical",
+    "__version__",
+]

@@ -1,0 +1,1 @@
+"""Independent numpy/scipy oracles used by the tests (and, for ritz_numpy, by benches/)."""
