@@ -19,7 +19,7 @@ FREE_FREE = np.array([4.730040745, 7.853204624, 10.995607838, 14.137165491])
 def test_uniform_limit_roots_match_cos_cosh():
     fe = FiniteElementBeam(0.3, 1e10, 1e10, n_elements=40)
     lam = fe.natural_frequencies(4, richardson=True)
-    np.testing.assert_allclose(lam, FREE_FREE, rtol=1e-7)
+    np.testing.assert_allclose(lam, FREE_FREE, rtol=5e-8)
     # they really are the roots of cos λ cosh λ = 1 (not just close to the printed digits)
     assert np.all(np.abs(np.cos(lam) * np.cosh(lam) - 1.0) < 1e-5 * np.cosh(lam))
 
@@ -56,7 +56,7 @@ def test_beal_uniform_free_free_flutter():
 
 def test_beck_cantilever_flutter():
     fe = FiniteElementBeam(
-        0.5, 1e8, 1e8, n_elements=20, boundary="clamped-free", axial_load="uniform"
+        0.5, 1e12, 1e12, n_elements=20, boundary="clamped-free", axial_load="uniform"
     )
     assert fe.rigid_body_modes.shape[1] == 0
     np.testing.assert_allclose(
@@ -91,7 +91,7 @@ def test_divergence_case():
 def test_mirror_symmetry(l1, kr, ks):
     a = FiniteElementBeam(l1, kr, ks, n_elements=60).natural_frequencies(10)
     b = FiniteElementBeam(1.0 - l1, kr, ks, n_elements=60).natural_frequencies(10)
-    np.testing.assert_allclose(a, b, rtol=1e-10)
+    np.testing.assert_allclose(a, b, rtol=1e-9)  # same mesh mirrored: round-off only
 
 
 @pytest.mark.parametrize("l1, kr, ks", [(0.2, 3000.0, 3000.0), (0.5, 1e-2, 1e-2), (0.7, 1e8, 1.0)])

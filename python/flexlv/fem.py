@@ -206,76 +206,122 @@ class FiniteElementBeam:
 
     # ------------------------------------------------------------------ assembly
     def _assemble(self) -> None:
+        """Assemble the nodal matrices and the block-diagonal-stiffness form used for solving.
+
+        Solving coordinates y = (a, d1, δ, d2), q = T·y: a = (w, θ) at the nose (rigid motion of
+        segment 1), d1 the segment-1 nodal DOFs relative to that rigid motion, δ = (Δw, Δθ) the
+        spring deformations at the joint (segment 2 starts at segment 1's joint values minus δ),
+        d2 the segment-2 DOFs relative to the rigid motion of its first node. The element
+        stiffness annihilates rigid motions exactly, so in y the stiffness is block diagonal,
+        K_y = diag(0, K1, ks, kr, K2) (K1, K2: the segments' stiffness with their first node
+        removed), assembled directly without any cancellation, while M_y = TᵀMT, G_y = TᵀGT,
+        F_y = TᵀFT. In nodal DOFs, a soft joint (ω² ≪ h⁻³) or a stiff spring (kr, ks ≫ ω²) costs
+        digits like ε·h⁻⁴ or ε·k/ω² in any factorisation of K0; in y it costs none. A congruence:
+        spectra and Sturm counts are unchanged.
+        """
         l1, l2 = self.l1, 1.0 - self.l1
         n1, n2 = self._n_seg
         ndof = 2 * (n1 + 1) + 2 * (n2 + 1)
+        o2 = 2 * (n1 + 1)  # first DOF of segment 2
         mm = np.zeros((ndof, ndof))
-        kk = np.zeros((ndof, ndof))
+        ke_all = np.zeros((ndof, ndof))
         gg = np.zeros((ndof, ndof))
         profile = (lambda x: x) if self.axial_load == "inertial" else (lambda x: np.ones_like(x))
         x_nodes = []
-        for seg, (x_start, length, ne, offset) in enumerate(
-            ((0.0, l1, n1, 0), (l1, l2, n2, 2 * (n1 + 1)))
-        ):
+        segments = ((0.0, l1, n1, 0), (l1, l2, n2, o2))
+        for x_start, length, ne, offset in segments:
             h = length / ne
             ke, me = _element_matrices(h)
             for e in range(ne):
                 sl = slice(offset + 2 * e, offset + 2 * e + 4)
-                kk[sl, sl] += ke
+                ke_all[sl, sl] += ke
                 mm[sl, sl] += me
                 gg[sl, sl] += _element_geometric(x_start + e * h, h, profile)
             x_nodes.append(x_start + length * np.arange(ne + 1) / ne)
-        # joint springs between the doubled joint nodes
-        w1, t1 = 2 * n1, 2 * n1 + 1
-        w2, t2 = 2 * (n1 + 1), 2 * (n1 + 1) + 1
-        for a, b, k in ((t1, t2, self.kr), (w1, w2, self.ks)):
-            kk[a, a] += k
-            kk[b, b] += k
-            kk[a, b] -= k
-            kk[b, a] -= k
+        x = np.concatenate(x_nodes)
+        # nodal stiffness: elements + joint springs on the doubled joint node
+        kk = ke_all.copy()
+        for a, b, k in ((2 * n1 + 1, o2 + 1, self.kr), (2 * n1, o2, self.ks)):
+            c = np.zeros(ndof)
+            c[a], c[b] = 1.0, -1.0
+            kk += k * np.outer(c, c)
         ff = np.zeros((ndof, ndof))
         ff[ndof - 2, ndof - 1] = 1.0  # δW = −P0·y′(1)·δy(1): row w_tail, column θ_tail
-        x = np.concatenate(x_nodes)
-        # rigid-body modes on all DOFs: translation (w = 1) and rotation (w = x, θ = 1)
+        # q = T·y (y laid out like q: a at segment 1's node 0, δ at segment 2's node 0)
+        t = np.zeros((ndof, ndof))
+        for j, xj in enumerate(x_nodes[0]):
+            t[2 * j, 0], t[2 * j, 1] = 1.0, xj
+            t[2 * j + 1, 1] = 1.0
+            if j:
+                t[2 * j, 2 * j] = t[2 * j + 1, 2 * j + 1] = 1.0
+        w_joint, th_joint = t[2 * n1].copy(), t[2 * n1 + 1].copy()
+        th_joint[o2 + 1] -= 1.0  # segment 2 starts at θ1(l1) − Δθ ...
+        w_start = w_joint.copy()
+        w_start[o2] -= 1.0  # ... and w1(l1) − Δw
+        for j, xj in enumerate(x_nodes[1]):
+            t[o2 + 2 * j] = w_start + (xj - l1) * th_joint
+            t[o2 + 2 * j + 1] = th_joint
+            if j:
+                t[o2 + 2 * j, o2 + 2 * j] += 1.0
+                t[o2 + 2 * j + 1, o2 + 2 * j + 1] += 1.0
+        k_y = ke_all.copy()
+        for offset in (0, o2):
+            k_y[offset : offset + 2, :] = 0.0
+            k_y[:, offset : offset + 2] = 0.0
+        k_y[o2, o2] = self.ks
+        k_y[o2 + 1, o2 + 1] = self.kr
+        m_y, g_y, f_y = (t.T @ a @ t for a in (mm, gg, ff))
+        # rigid-body modes: translation (w = 1) and rotation (w = x, θ = 1); in y: a = e1, e2
         rigid = np.zeros((ndof, 2))
         rigid[0::2, 0] = 1.0
         rigid[0::2, 1] = x
         rigid[1::2, 1] = 1.0
+        rigid_y = np.zeros((ndof, 2))
+        rigid_y[0, 0] = rigid_y[1, 1] = 1.0
+        # order y as (d1, d2, δ, a): the factorisation meets the springs and the rigid motion last
+        special = [o2, o2 + 1, 0, 1]
+        order = np.array([i for i in range(ndof) if i not in special] + special)
         if self.boundary == "clamped-free":
             keep = np.arange(2, ndof)
             mm, kk, gg, ff = (a[np.ix_(keep, keep)] for a in (mm, kk, gg, ff))
-            rigid = np.zeros((ndof - 2, 0))  # no rigid-body modes
-            x = x[1:]  # nodes of the remaining DOFs (node 0 clamped)
+            order = order[:-2]  # the nose's a = (w, θ) is clamped
+            rigid = np.zeros((ndof - 2, 0))
+            rigid_y = np.zeros((ndof, 0))
+            x = x[1:]  # node 0 clamped
+        m_y, k_y, g_y, f_y = (a[np.ix_(order, order)] for a in (m_y, k_y, g_y, f_y))
         self._m, self._k0, self._g, self._f = mm, kk, gg, ff
         self._rigid = rigid
+        self._solve_form = (0.5 * (m_y + m_y.T), k_y, 0.5 * (g_y + g_y.T), f_y, rigid_y[order])
         self.nodes = x
-        """Node positions from the nose (the joint appears twice)."""
+        """Node positions from the nose (the joint node appears twice)."""
 
     def _elastic_problem(self):
-        """Shift-invert form of the projected elastic problem, built once.
+        """Shift-invert form of the elastic problem (built once): matrices S_e, E_e.
 
-        With Z the mass-orthogonal complement of the rigid-body modes, K_z = ZᵀK0Z = C·Cᵀ
-        (Cholesky; K_z is positive definite) and u = Cᵀv, the problem K(P0)·v = μ·M·v becomes
-        (I + P0·E)·u = μ·S·u with S = C⁻¹ M_z C⁻ᵀ and E = C⁻¹·Zᵀ(F − G)Z·C⁻ᵀ. The stiff joint
-        springs make the spectrum span many decades; in this form the low modes are the largest
-        eigenvalues of a well-scaled matrix, so they keep full relative accuracy.
+        With K0 + M = C·Cᵀ (Cholesky of the banded solving form, shift −1) and u = Cᵀ·v, the
+        problem K(P0)·v = μ·M·v reads (I + P0·E)·u = (μ + 1)·S·u with S = C⁻¹·M·C⁻ᵀ,
+        E = C⁻¹·(F − G)·C⁻ᵀ. The rigid-body modes are exact eigenvectors Cᵀ·R of S (ν = 1), and the
+        mass-orthogonality Rᵀ·M·v = 0 of the elastic subspace becomes (Cᵀ·R)ᵀ·u = 0: the elastic
+        problem is the Galerkin projection onto the orthogonal complement P of Cᵀ·R, S_e = PᵀSP,
+        E_e = PᵀEP — no threshold, and all matrices have norm O(1), so the low modes (the largest
+        ν = 1/(μ + 1)) keep their relative accuracy.
         """
         if self._elastic is None:
-            if self._rigid.shape[1]:
-                z = sla.null_space(self._rigid.T @ self._m)
-            else:
-                z = np.eye(self._m.shape[0])
-            kz = z.T @ self._k0 @ z
-            chol = sla.cholesky(0.5 * (kz + kz.T), lower=True)
+            m_t, k_t, g_t, f_t, rigid_t = self._solve_form
+            chol = sla.cholesky(k_t + m_t, lower=True)
 
             def congruence(a):
-                t = sla.solve_triangular(chol, z.T @ a @ z, lower=True)
+                t = sla.solve_triangular(chol, a, lower=True)
                 return sla.solve_triangular(chol, t.T, lower=True).T
 
-            s_mat = congruence(self._m)
-            s_mat = 0.5 * (s_mat + s_mat.T)
-            e_mat = congruence(self._f - self._g)
-            self._elastic = (s_mat, e_mat)
+            s_mat = congruence(m_t)
+            e_mat = congruence(f_t - g_t)
+            if rigid_t.shape[1]:
+                q, _ = np.linalg.qr(chol.T @ rigid_t, mode="complete")
+                p = q[:, rigid_t.shape[1] :]
+                s_mat = p.T @ s_mat @ p
+                e_mat = p.T @ e_mat @ p
+            self._elastic = (0.5 * (s_mat + s_mat.T), e_mat)
         return self._elastic
 
     # ------------------------------------------------------------------ matrices
@@ -361,24 +407,9 @@ class FiniteElementBeam:
         return np.sqrt(np.sqrt(w2))
 
     def _eigenvalues_sym(self, n: int) -> np.ndarray:
-        """Lowest n elastic ω² at P0 = 0 (cached), by a deflated shift-invert on all DOFs.
-
-        With K0 + M = C·Cᵀ (banded Cholesky; shift σ = −1) the eigenvalues of
-        S = C⁻¹·M·C⁻ᵀ are ν = 1/(ω² + 1): the low modes are the largest ν of a matrix of norm
-        ≤ 1, and the banded structure keeps their relative accuracy near round-off (a dense
-        projection onto the elastic subspace costs two to three digits). The rigid-body modes are
-        exact eigenvectors u = Cᵀ·r (ν = 1); they are deflated by projecting S onto the orthogonal
-        complement of span(Cᵀ·R), which removes them without any threshold.
-        """
+        """Lowest n elastic ω² at P0 = 0 (cached): ν = 1/(ω² + 1) are the largest eigenvalues of S_e."""
         if self._omega2 is None or self._omega2.size < n:
-            chol = sla.cholesky(self._k0 + self._m, lower=True)
-            t = sla.solve_triangular(chol, self._m, lower=True)
-            s_mat = sla.solve_triangular(chol, t.T, lower=True)
-            s_mat = 0.5 * (s_mat + s_mat.T)
-            if self._rigid.shape[1]:
-                q, _ = np.linalg.qr(chol.T @ self._rigid)
-                sq = s_mat @ q
-                s_mat = s_mat - sq @ q.T - q @ sq.T + q @ (q.T @ sq) @ q.T
+            s_mat = self._elastic_problem()[0]
             m = s_mat.shape[0]
             nu = sla.eigh(s_mat, eigvals_only=True, subset_by_index=[m - n, m - 1])
             self._omega2 = 1.0 / nu[::-1] - 1.0
@@ -397,7 +428,8 @@ class FiniteElementBeam:
             Trial root, finite and > 0.
         """
         lam = _check_finite("lam", lam, 0.0, math.inf, lo_open=True, hi_open=True)
-        _, d, _ = sla.ldl(self._k0 - lam**4 * self._m, lower=True)
+        m_t, k_t = self._solve_form[0], self._solve_form[1]  # a congruence: same inertia
+        _, d, _ = sla.ldl(k_t - lam**4 * m_t, lower=True)
         negatives = 0
         i, n = 0, d.shape[0]
         while i < n:
@@ -412,14 +444,14 @@ class FiniteElementBeam:
     def _mu(self, p0: float, n: int, shift: float) -> np.ndarray:
         """The n eigenvalues μ of M⁻¹K(P0) nearest to ``shift`` (< 0), sorted by real part.
 
-        ν = 1/(μ − σ) are the eigenvalues of (I + P0·E − σ·S)⁻¹·S (shift-invert, σ = shift).
+        ν = 1/(μ − σ) are the eigenvalues of (I + P0·E_e − (σ + 1)·S_e)⁻¹·S_e (shift-invert,
+        σ = shift; see :meth:`_elastic_problem`).
         """
         s_mat, e_mat = self._elastic_problem()
-        a = np.eye(s_mat.shape[0]) + p0 * e_mat - shift * s_mat
+        a = np.eye(s_mat.shape[0]) + p0 * e_mat - (shift + 1.0) * s_mat
         nu = np.linalg.eigvals(np.linalg.solve(a, s_mat))
         nu = nu[np.argsort(-np.abs(nu), kind="stable")[:n]]
         mu = shift + 1.0 / nu
-        mu = np.where(np.abs(mu.imag) > 0.0, mu, mu.real + 0j)
         return mu[np.lexsort((mu.imag, mu.real))]
 
     def frequencies(self, p0: float, n: int | None = None) -> np.ndarray:
@@ -461,7 +493,7 @@ class FiniteElementBeam:
         n_monitor: int = 4,
         *,
         p0_max: float = 2000.0,
-        p0_step: float = 2.0,
+        p0_step: float = 5.0,
         rel_tol: float = 1e-7,
     ) -> FiniteElementCritical:
         """Smallest P0 at which one of the lowest ``n_monitor`` modes loses stability.
@@ -469,7 +501,8 @@ class FiniteElementBeam:
         A sweep in steps of ``p0_step`` evaluates a stability margin (the smallest gap between
         consecutive monitored μ = ω², or μ1, scaled by μ1(0); negative once a pair is complex or
         μ1 < 0). Where the margin has a positive local minimum between sweep points it is minimised
-        (a narrow flutter window may hide there); the first sign change is bisected to ``rel_tol``.
+        (a narrow flutter window may hide there); the first sign change is refined by Brent's method
+        and the bracket confirmed (bisection as a fallback) to ``rel_tol``.
 
         Parameters
         ----------
@@ -487,7 +520,7 @@ class FiniteElementBeam:
         flexlv.ConvergenceError
             If the monitored modes stay stable up to ``p0_max``.
         """
-        from scipy.optimize import minimize_scalar
+        from scipy.optimize import brentq, minimize_scalar
 
         n_monitor = _check_int("n_monitor", n_monitor, 1, min(40, self.n_elastic - 1))
         p0_max = _check_finite("p0_max", p0_max, 0.0, math.inf, lo_open=True, hi_open=True)
@@ -518,6 +551,11 @@ class FiniteElementBeam:
                 raise ConvergenceError(
                     f"no instability of the lowest {n_monitor} modes up to p0_max = {p0_max}"
                 )
+        # Brent on the (continuous) margin, then confirm the bracket; bisection if it fails
+        root = brentq(margin, lo, hi, xtol=0.25 * rel_tol * lo, rtol=4 * np.finfo(float).eps)
+        a, b = root * (1.0 - 0.5 * rel_tol), root * (1.0 + 0.5 * rel_tol)
+        if lo <= a and b <= hi and margin(a) > 0.0 and margin(b) <= 0.0:
+            lo, hi = a, b
         while hi - lo > rel_tol * hi:
             mid = 0.5 * (lo + hi)
             if margin(mid) > 0.0:

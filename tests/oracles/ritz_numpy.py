@@ -25,7 +25,8 @@ from scipy.optimize import brentq
 __all__ = [
     "BaselineCritical",
     "baseline_critical_force",
-    "baseline_frequencies",
+    "baseline_mu",
+    "RitzMatrices",
     "baseline_ritz",
     "baseline_roots",
     "characteristic_matrix",
@@ -90,7 +91,13 @@ def baseline_roots(l1, kr, ks, n, step=0.02):
 
     roots = []
     start = 1e-3
+    lam_max = 4.0 * np.pi * (n + 2)  # the n-th root is below (n + 1)·π for any kr, ks > 0
     while len(roots) < n:
+        if start > lam_max:
+            raise RuntimeError(
+                f"only {len(roots)} sign changes below λ = {lam_max:.1f}: roots closer than the "
+                f"grid step {step} (nearly double roots) are missed by plain bracketing"
+            )
         stop = start + max(10.0, 4.0 * (n - len(roots)))
         grid = np.arange(start, stop, step)
         d = np.linalg.det(characteristic_matrix(grid, l1, kr, ks))
@@ -106,6 +113,19 @@ def _shapes(lam, coef, x, ell, d):
     """φ^(d)(x) for the modes with roots ``lam`` and coefficients ``coef`` (n, 4): shape (len(x), n)."""
     b = _basis(lam, x, ell, d)  # (n, len(x), 4)
     return np.einsum("nxk,nk->xn", b, coef) * lam[None, :] ** d
+
+
+@dataclass(frozen=True)
+class RitzMatrices:
+    """Roots, Ritz matrices (Eq. 12) and the tail values φi(1), φi′(1) of the modes."""
+
+    lam: np.ndarray
+    mass: np.ndarray
+    k0: np.ndarray
+    g: np.ndarray
+    f: np.ndarray
+    tail: np.ndarray
+    tail_slope: np.ndarray
 
 
 def baseline_ritz(l1, kr, ks, n_modes):
@@ -140,12 +160,12 @@ def baseline_ritz(l1, kr, ks, n_modes):
     tail = _shapes(lam, coef[:, 4:], np.array([l2]), l2, 0)[0]
     tail_slope = _shapes(lam, coef[:, 4:], np.array([l2]), l2, 1)[0]
     f_mat = np.outer(tail, tail_slope)
-    return lam, mass, k0, g_mat, f_mat
+    return RitzMatrices(lam, mass, k0, g_mat, f_mat, tail, tail_slope)
 
 
-def baseline_frequencies(lam, mass, k0, g_mat, f_mat, p0):
+def baseline_mu(r: RitzMatrices, p0):
     """μ = ω² of M⁻¹K(P0), sorted by real part (numpy.linalg.eigvals)."""
-    mu = np.linalg.eigvals(np.linalg.solve(mass, k0 - p0 * g_mat + p0 * f_mat))
+    mu = np.linalg.eigvals(np.linalg.solve(r.mass, r.k0 - p0 * r.g + p0 * r.f))
     return mu[np.lexsort((mu.imag, mu.real))]
 
 
@@ -160,10 +180,10 @@ class BaselineCritical:
 
 def baseline_critical_force(l1, kr, ks, n_modes=8, n_monitor=4, p0_step=1.0, p0_max=5000.0, rel_tol=1e-7):
     """P0cr of the N-mode Ritz model: fixed-step sweep, then bisection to ``rel_tol`` (relative)."""
-    lam, mass, k0, g_mat, f_mat = baseline_ritz(l1, kr, ks, n_modes)
+    r = baseline_ritz(l1, kr, ks, n_modes)
 
     def unstable(p0):
-        mu = baseline_frequencies(lam, mass, k0, g_mat, f_mat, p0)[:n_monitor]
+        mu = baseline_mu(r, p0)[:n_monitor]
         return bool(np.any(mu.imag != 0.0) or np.any(mu.real < 0.0))
 
     lo, hi = 0.0, p0_step
@@ -177,12 +197,12 @@ def baseline_critical_force(l1, kr, ks, n_modes=8, n_monitor=4, p0_step=1.0, p0_
             hi = mid
         else:
             lo = mid
-    mu = baseline_frequencies(lam, mass, k0, g_mat, f_mat, hi)[:n_monitor]
-    w1 = lam[0] ** 2
+    mu = baseline_mu(r, hi)[:n_monitor]
+    w1 = r.lam[0] ** 2
     cplx = np.nonzero(mu.imag != 0.0)[0]
     if cplx.size:
         k = int(cplx[0])
-        mu_lo = baseline_frequencies(lam, mass, k0, g_mat, f_mat, lo)
+        mu_lo = baseline_mu(r, lo)
         freq = np.sqrt(0.5 * (mu_lo[k].real + mu_lo[k + 1].real)) / w1
-        return BaselineCritical(0.5 * (lo + hi), "flutter", (k + 1, k + 2), float(freq), lam)
-    return BaselineCritical(0.5 * (lo + hi), "divergence", (1, 1), 0.0, lam)
+        return BaselineCritical(0.5 * (lo + hi), "flutter", (k + 1, k + 2), float(freq), r.lam)
+    return BaselineCritical(0.5 * (lo + hi), "divergence", (1, 1), 0.0, r.lam)
