@@ -10,11 +10,27 @@ The numeric work runs in a Rust core (``flexlv._core``); this package is the pub
 
 from flexlv._core import ConvergenceError, DivergenceError, __version__
 from flexlv.fem import FiniteElementBeam, FiniteElementCritical
+from flexlv.structure import (
+    Convergence,
+    CriticalForce,
+    FrequencySweep,
+    JointedBeam,
+    Modes,
+    RitzModel,
+    critical_force_points,
+)
 
 __all__ = [
     "ConvergenceError",
     "DivergenceError",
+    "__version__",
+    "JointedBeam",
+    "Modes",
+    "RitzModel",
+    "CriticalForce",
+    "FrequencySweep",
+    "Convergence",
+    "critical_force_points",
     "FiniteElementBeam",
     "FiniteElementCritical",
-    "__version__",
 ]
