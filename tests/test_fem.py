@@ -202,7 +202,7 @@ BAD_BEAM = [
     ({"ks": math.nan}, "ks"),
     ({"ks": 0.0}, "ks"),
     ({"n_elements": 1}, "n_elements"),
-    ({"n_elements": 10**6}, "n_elements"),
+    ({"n_elements": 1001}, "n_elements"),
     ({"n_elements": 20.0}, "n_elements"),
     ({"n_elements": True}, "n_elements"),
     ({"boundary": "pinned"}, "boundary"),
@@ -235,4 +235,4 @@ def test_bad_method_input():
         with pytest.raises(ValueError, match=name):
             call()
     with pytest.raises(ValueError, match="richardson"):
-        FiniteElementBeam(0.3, 10.0, 10.0, n_elements=1001).natural_frequencies(2, richardson=True)
+        FiniteElementBeam(0.3, 10.0, 10.0, n_elements=501).natural_frequencies(2, richardson=True)

@@ -32,6 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
+from scipy import sparse
 
 from flexlv._core import ConvergenceError
 
@@ -39,7 +40,7 @@ __all__ = ["FiniteElementBeam", "FiniteElementCritical"]
 
 _BOUNDARIES = ("free-free", "clamped-free")
 _AXIAL_LOADS = ("inertial", "uniform")
-_MAX_ELEMENTS = 2000
+_MAX_ELEMENTS = 1000
 
 # 3-point Gauss–Legendre on [0, 1]: exact for polynomials of degree ≤ 5.
 _GAUSS_S = 0.5 + 0.5 * np.array([-math.sqrt(0.6), 0.0, math.sqrt(0.6)])
@@ -156,7 +157,7 @@ class FiniteElementBeam:
         Rotational and shear joint stiffness, finite and > 0 (non-dimensional: EI/L, EI/L³).
     n_elements : int, optional
         Total number of elements (default 100), shared between the segments in proportion to their
-        lengths, at least one each; in [2, 2000].
+        lengths, at least one each; in [2, 1000].
     boundary : {"free-free", "clamped-free"}, optional
         ``"free-free"`` (the launch vehicle, default) or ``"clamped-free"`` (nose clamped; with a
         stiff joint and ``axial_load="uniform"`` this is Beck's column).
@@ -270,7 +271,8 @@ class FiniteElementBeam:
             k_y[:, offset : offset + 2] = 0.0
         k_y[o2, o2] = self.ks
         k_y[o2 + 1, o2 + 1] = self.kr
-        m_y, g_y, f_y = (t.T @ a @ t for a in (mm, gg, ff))
+        t_sp = sparse.csr_array(t)
+        m_y, g_y, f_y = ((t_sp.T @ sparse.csr_array(a) @ t_sp).toarray() for a in (mm, gg, ff))
         # rigid-body modes: translation (w = 1) and rotation (w = x, θ = 1); in y: a = e1, e2
         rigid = np.zeros((ndof, 2))
         rigid[0::2, 0] = 1.0
