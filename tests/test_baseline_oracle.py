@@ -48,7 +48,7 @@ def test_oracle_agrees_with_finite_elements():
 @pytest.mark.parametrize("l1, kr, ks", CONFIGS)
 def test_roots_match_oracle(l1, kr, ks):
     lam = flexlv.JointedBeam(l1=l1, kr=kr, ks=ks).modes(n=12).lam
-    np.testing.assert_allclose(lam, baseline_roots(l1, kr, ks, 12), rtol=1e-8, atol=0.0)
+    np.testing.assert_allclose(lam, baseline_roots(l1, kr, ks, 12), rtol=1e-10, atol=0.0)
 
 
 @pytest.mark.parametrize("l1, kr, ks", CONFIGS)
@@ -60,18 +60,19 @@ def test_ritz_matrices_match_oracle(l1, kr, ks):
     tail = np.asarray(model.modes.shape(np.array([1.0]), derivative=0))[0]
     sign = np.sign(tail) * np.sign(ref.tail)
     assert np.all(np.abs(ref.tail) > 1e-3)
-    np.testing.assert_allclose(np.abs(tail), np.abs(ref.tail), rtol=1e-7)
+    np.testing.assert_allclose(np.abs(tail), np.abs(ref.tail), rtol=1e-10)
     d = np.outer(sign, sign)
     scale = ref.lam[-1] ** 4
-    np.testing.assert_allclose(np.asarray(model.mass), ref.mass * d, atol=1e-9)
-    np.testing.assert_allclose(np.asarray(model.k0), ref.k0 * d, atol=1e-9 * scale)
-    np.testing.assert_allclose(np.asarray(model.g), ref.g * d, atol=1e-7 * np.abs(ref.g).max())
-    np.testing.assert_allclose(np.asarray(model.f), ref.f * d, atol=1e-7 * np.abs(ref.f).max())
+    # observed agreement ~3e-14 (both are quadrature of the same exact modes)
+    np.testing.assert_allclose(np.asarray(model.mass), ref.mass * d, atol=1e-11)
+    np.testing.assert_allclose(np.asarray(model.k0), ref.k0 * d, atol=1e-11 * scale)
+    np.testing.assert_allclose(np.asarray(model.g), ref.g * d, atol=1e-11 * np.abs(ref.g).max())
+    np.testing.assert_allclose(np.asarray(model.f), ref.f * d, atol=1e-11 * np.abs(ref.f).max())
     p0 = 40.0
     np.testing.assert_allclose(
         np.asarray(model.stiffness(p0)),
         (ref.k0 - p0 * ref.g + p0 * ref.f) * d,
-        atol=1e-7 * scale,
+        atol=1e-11 * scale,
     )
 
 

@@ -19,6 +19,10 @@ shares no code and no formula with the core beyond the energy itself:
 The two rigid-body modes (translation w = 1, rotation w = x) are exact null vectors of K0; like
 the Ritz model (paper §2.2: they are not admissible functions), the elastic problem is the Galerkin
 projection onto their mass-orthogonal complement, which removes them without any threshold.
+The solver works in coordinates where the stiffness is block diagonal (rigid motion of each
+segment, joint spring deformations, element deformations), so that soft (kr, ks ~ 1e-2) and stiff
+(~1e12) joints lose no digits, and on a shift-invert form whose low modes are its largest
+eigenvalues.
 
 Finite-element eigenvalues converge to the exact ones from above like h⁴ (λ⁴ = ω² error ∝ h⁴);
 :meth:`FiniteElementBeam.natural_frequencies` can Richardson-extrapolate two meshes.
@@ -294,13 +298,12 @@ class FiniteElementBeam:
         self._m, self._k0, self._g, self._f = mm, kk, gg, ff
         self._rigid = rigid
         self._solve_form = (0.5 * (m_y + m_y.T), k_y, 0.5 * (g_y + g_y.T), f_y, rigid_y[order])
-        self.nodes = x
-        """Node positions from the nose (the joint node appears twice)."""
+        self.nodes = x  # node positions from the nose (the joint node appears twice)
 
     def _elastic_problem(self):
         """Shift-invert form of the elastic problem (built once): matrices S_e, E_e.
 
-        With K0 + M = C·Cᵀ (Cholesky of the banded solving form, shift −1) and u = Cᵀ·v, the
+        With K0 + M = C·Cᵀ (Cholesky in the solving coordinates of :meth:`_assemble`, shift −1) and u = Cᵀ·v, the
         problem K(P0)·v = μ·M·v reads (I + P0·E)·u = (μ + 1)·S·u with S = C⁻¹·M·C⁻ᵀ,
         E = C⁻¹·(F − G)·C⁻ᵀ. The rigid-body modes are exact eigenvectors Cᵀ·R of S (ν = 1), and the
         mass-orthogonality Rᵀ·M·v = 0 of the elastic subspace becomes (Cᵀ·R)ᵀ·u = 0: the elastic
