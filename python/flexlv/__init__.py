@@ -9,6 +9,7 @@ The numeric work runs in a Rust core (``flexlv._core``); this package is the pub
 """
 
 from flexlv._core import ConvergenceError, DivergenceError, __version__
+from flexlv.fem import FiniteElementBeam, FiniteElementCritical
 from flexlv.structure import (
     Convergence,
     CriticalForce,
@@ -26,3 +27,4 @@ __all__ += ["critical_force_points"]
 from flexlv.notch import AdaptiveNotch, NotchFilter, NotchTrackingResult, notch_coefficients
 
 __all__ += ["AdaptiveNotch", "NotchFilter", "NotchTrackingResult", "notch_coefficients"]
+__all__ += ["FiniteElementBeam", "FiniteElementCritical"]
