@@ -1,7 +1,70 @@
-//! criterion benches of the `integrate` stage (placeholder until its issue lands).
-use criterion::{criterion_group, criterion_main, Criterion};
+//! criterion benches of the `integrate` stage: one step of Newmark-β and RK4 at N = 8 and N = 32
+//! (a beam-like non-symmetric K, undamped and with modal damping). Throughput is in steps/s.
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use flexlv_core::integrate::{ModalSystem, Newmark, NewmarkParams, Rk4, Stepper};
+use std::hint::black_box;
 
-fn placeholder(_c: &mut Criterion) {}
+fn system(n: usize, damped: bool) -> ModalSystem {
+    let k: Vec<f64> = (0..n * n)
+        .map(|p| {
+            let (i, j) = (p / n, p % n);
+            let w = 22.4 * (1.0 + i as f64).powi(2);
+            if i == j {
+                w * w
+            } else {
+                50.0 * (i as f64 - j as f64)
+            }
+        })
+        .collect();
+    let b: Vec<f64> = (0..n)
+        .map(|i| if i % 2 == 0 { 2.0 } else { -2.0 })
+        .collect();
+    let sys = ModalSystem::new(n, &k, None, &b).unwrap();
+    if damped {
+        let omega: Vec<f64> = (0..n).map(|i| 22.4 * (1.0 + i as f64).powi(2)).collect();
+        sys.with_modal_damping(&vec![0.01; n], &omega).unwrap()
+    } else {
+        sys
+    }
+}
 
-criterion_group!(benches, placeholder);
+const STEPS: u64 = 1000;
+
+fn bench_steps(c: &mut Criterion) {
+    let mut g = c.benchmark_group("integrate_step");
+    g.throughput(Throughput::Elements(STEPS));
+    for n in [8usize, 32] {
+        for damped in [false, true] {
+            let sys = system(n, damped);
+            let label = format!("n{n}{}", if damped { "_damped" } else { "" });
+            let mut nm = Newmark::new(&sys, 1e-4, NewmarkParams::default()).unwrap();
+            nm.set_state(0.0, &vec![1e-3; n], &vec![0.0; n], 0.0)
+                .unwrap();
+            g.bench_function(BenchmarkId::new("newmark", &label), |bch| {
+                bch.iter(|| {
+                    for j in 0..STEPS {
+                        let f = (j as f64 * 1e-3).sin();
+                        nm.step(black_box(f), black_box(f)).unwrap();
+                    }
+                    black_box(nm.q()[0])
+                })
+            });
+            let mut rk = Rk4::new(&sys, 1e-5).unwrap();
+            rk.set_state(0.0, &vec![1e-3; n], &vec![0.0; n], 0.0)
+                .unwrap();
+            g.bench_function(BenchmarkId::new("rk4", &label), |bch| {
+                bch.iter(|| {
+                    for j in 0..STEPS {
+                        let f = (j as f64 * 1e-3).sin();
+                        rk.step(black_box(f), black_box(f)).unwrap();
+                    }
+                    black_box(rk.q()[0])
+                })
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench_steps);
 criterion_main!(benches);

@@ -1,0 +1,158 @@
+//! Classical fixed-step fourth-order Runge–Kutta (MATLAB `ode4`), paper §4.2.
+//!
+//! On the first-order form z = (q, q̇), ż = g(t, z) = (q̇, b F(t) − K q − C q̇), one step of
+//! length h is
+//!
+//! ```text
+//!     k₁ = g(tₙ, zₙ)
+//!     k₂ = g(tₙ + h/2, zₙ + h/2 k₁)
+//!     k₃ = g(tₙ + h/2, zₙ + h/2 k₂)
+//!     k₄ = g(tₙ + h,   zₙ + h k₃)
+//!     zₙ₊₁ = zₙ + h/6 (k₁ + 2k₂ + 2k₃ + k₄)
+//! ```
+//!
+//! so F is sampled at the start, middle (twice) and end of the step. The rule is explicit: it is
+//! stable only while h·|s| stays inside its stability region for every eigenvalue s of the
+//! first-order system (|h ω| < 2√2 on the imaginary axis); beyond it the run diverges, which is
+//! reported as [`crate::CoreError::Diverged`].
+
+use super::{check_dt, check_force, load_state, within_bound, ModalSystem, Stepper};
+use crate::error::{CoreError, CoreResult};
+
+/// RK4 stepper (see the module docs).
+#[derive(Debug, Clone)]
+pub struct Rk4 {
+    sys: ModalSystem,
+    dt: f64,
+    t0: f64,
+    n_steps: u64,
+    q: Vec<f64>,
+    v: Vec<f64>,
+    // stage workspace: trial state and the four slopes of q̇ (the slopes of q are the trial q̇)
+    qt: Vec<f64>,
+    vt: Vec<f64>,
+    kq: Vec<f64>,
+    kv: Vec<f64>,
+    acc: Vec<f64>,
+    diverged: bool,
+}
+
+impl Rk4 {
+    /// A stepper with step `dt`, starting at rest at t = 0.
+    ///
+    /// Errors: `dt` not finite or ≤ 0.
+    pub fn new(sys: &ModalSystem, dt: f64) -> CoreResult<Self> {
+        let dt = check_dt(dt)?;
+        let z = vec![0.0; sys.dim()];
+        Ok(Rk4 {
+            sys: sys.clone(),
+            dt,
+            t0: 0.0,
+            n_steps: 0,
+            q: z.clone(),
+            v: z.clone(),
+            qt: z.clone(),
+            vt: z.clone(),
+            kq: z.clone(),
+            kv: z.clone(),
+            acc: z,
+            diverged: false,
+        })
+    }
+
+    /// The system being integrated.
+    pub fn system(&self) -> &ModalSystem {
+        &self.sys
+    }
+}
+
+impl Stepper for Rk4 {
+    fn dim(&self) -> usize {
+        self.q.len()
+    }
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+    fn time(&self) -> f64 {
+        self.t0 + self.n_steps as f64 * self.dt
+    }
+    fn q(&self) -> &[f64] {
+        &self.q
+    }
+    fn qdot(&self) -> &[f64] {
+        &self.v
+    }
+    fn steps(&self) -> u64 {
+        self.n_steps
+    }
+
+    fn set_state(&mut self, t: f64, q: &[f64], qdot: &[f64], force: f64) -> CoreResult<()> {
+        if !t.is_finite() {
+            return Err(CoreError::InvalidParameter {
+                name: "t",
+                allowed: "a finite time",
+                value: t,
+            });
+        }
+        check_force(force)?;
+        load_state(self.dim(), q, qdot, &mut self.q, &mut self.v)?;
+        self.t0 = t;
+        self.n_steps = 0;
+        self.diverged = false;
+        Ok(())
+    }
+
+    fn step_with_midpoint(&mut self, f_start: f64, f_mid: f64, f_end: f64) -> CoreResult<()> {
+        if self.diverged {
+            return Err(CoreError::Diverged { time: self.time() });
+        }
+        let f_start = check_force(f_start)?;
+        let f_mid = check_force(f_mid)?;
+        let f_end = check_force(f_end)?;
+        let h = self.dt;
+        let n = self.q.len();
+        // Stage 1: k₁ = (v, acc(q, v, F₀)); accumulate Σ wᵢkᵢ in (kq, kv).
+        self.sys
+            .acceleration(&self.q, &self.v, f_start, &mut self.acc);
+        for i in 0..n {
+            self.kq[i] = self.v[i];
+            self.kv[i] = self.acc[i];
+            self.qt[i] = self.q[i] + 0.5 * h * self.v[i];
+            self.vt[i] = self.v[i] + 0.5 * h * self.acc[i];
+        }
+        // Stage 2: k₂ = (vt, acc(qt, vt, F½)).
+        self.sys
+            .acceleration(&self.qt, &self.vt, f_mid, &mut self.acc);
+        for i in 0..n {
+            let k2q = self.vt[i];
+            self.kq[i] += 2.0 * k2q;
+            self.kv[i] += 2.0 * self.acc[i];
+            self.qt[i] = self.q[i] + 0.5 * h * k2q;
+            self.vt[i] = self.v[i] + 0.5 * h * self.acc[i];
+        }
+        // Stage 3: k₃ = (vt, acc(qt, vt, F½)).
+        self.sys
+            .acceleration(&self.qt, &self.vt, f_mid, &mut self.acc);
+        for i in 0..n {
+            let k3q = self.vt[i];
+            self.kq[i] += 2.0 * k3q;
+            self.kv[i] += 2.0 * self.acc[i];
+            self.qt[i] = self.q[i] + h * k3q;
+            self.vt[i] = self.v[i] + h * self.acc[i];
+        }
+        // Stage 4: k₄ = (vt, acc(qt, vt, F₁)).
+        self.sys
+            .acceleration(&self.qt, &self.vt, f_end, &mut self.acc);
+        let w = h / 6.0;
+        for i in 0..n {
+            self.q[i] += w * (self.kq[i] + self.vt[i]);
+            self.v[i] += w * (self.kv[i] + self.acc[i]);
+        }
+        self.n_steps += 1;
+        if !within_bound(&self.q, &self.v, self.sys.divergence_bound()) {
+            self.diverged = true;
+            return Err(CoreError::Diverged { time: self.time() });
+        }
+        Ok(())
+    }
+}
