@@ -31,3 +31,7 @@ __all__ = [
     "Convergence",
     "critical_force_points",
 ]
+from flexlv.response import TimeResponse
+from flexlv.vehicle import Vehicle
+
+__all__ += ["Vehicle", "TimeResponse"]
