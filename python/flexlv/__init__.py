@@ -35,3 +35,7 @@ from flexlv.response import TimeResponse
 from flexlv.vehicle import Vehicle
 
 __all__ += ["Vehicle", "TimeResponse"]
+from flexlv.paradox import DampingParadox, destabilisation_paradox
+from flexlv.response_figures import figures_time_response
+
+__all__ += ["DampingParadox", "destabilisation_paradox", "figures_time_response"]
