@@ -1,8 +1,51 @@
 //! criterion benches of the `integrate` stage: one step of Newmark-β and RK4 at N = 8 and N = 32
 //! (a beam-like non-symmetric K, undamped and with modal damping). Throughput is in steps/s.
+//!
+//! Group `integrate_step` measures wall time; `integrate_step_cpu` measures the same N = 8 work in
+//! thread CPU time (`CLOCK_THREAD_CPUTIME_ID`), which a machine shared with other jobs inflates
+//! far less.
+use criterion::measurement::{Measurement, ValueFormatter, WallTime};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use flexlv_core::integrate::{ModalSystem, Newmark, NewmarkParams, Rk4, Stepper};
 use std::hint::black_box;
+
+/// Thread CPU time in ns.
+struct ThreadCpuTime {
+    wall: WallTime,
+}
+
+fn thread_cpu_ns() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `ts` is a valid out-pointer; the clock id is a constant supported on Linux.
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    ts.tv_sec as f64 * 1e9 + ts.tv_nsec as f64
+}
+
+impl Measurement for ThreadCpuTime {
+    type Intermediate = f64;
+    type Value = f64;
+    fn start(&self) -> f64 {
+        thread_cpu_ns()
+    }
+    fn end(&self, i: f64) -> f64 {
+        thread_cpu_ns() - i
+    }
+    fn add(&self, a: &f64, b: &f64) -> f64 {
+        a + b
+    }
+    fn zero(&self) -> f64 {
+        0.0
+    }
+    fn to_f64(&self, v: &f64) -> f64 {
+        *v
+    }
+    fn formatter(&self) -> &dyn ValueFormatter {
+        self.wall.formatter()
+    }
+}
 
 fn system(n: usize, damped: bool) -> ModalSystem {
     let k: Vec<f64> = (0..n * n)
@@ -66,5 +109,39 @@ fn bench_steps(c: &mut Criterion) {
     g.finish();
 }
 
+fn bench_steps_cpu(c: &mut Criterion<ThreadCpuTime>) {
+    let mut g = c.benchmark_group("integrate_step_cpu");
+    g.throughput(Throughput::Elements(STEPS));
+    let sys = system(8, false);
+    let mut nm = Newmark::new(&sys, 1e-4, NewmarkParams::default()).unwrap();
+    nm.set_state(0.0, &[1e-3; 8], &[0.0; 8], 0.0).unwrap();
+    g.bench_function("newmark/n8", |bch| {
+        bch.iter(|| {
+            for j in 0..STEPS {
+                let f = (j as f64 * 1e-3).sin();
+                nm.step(black_box(f), black_box(f)).unwrap();
+            }
+            black_box(nm.q()[0])
+        })
+    });
+    let mut rk = Rk4::new(&sys, 1e-5).unwrap();
+    rk.set_state(0.0, &[1e-3; 8], &[0.0; 8], 0.0).unwrap();
+    g.bench_function("rk4/n8", |bch| {
+        bch.iter(|| {
+            for j in 0..STEPS {
+                let f = (j as f64 * 1e-3).sin();
+                rk.step(black_box(f), black_box(f)).unwrap();
+            }
+            black_box(rk.q()[0])
+        })
+    });
+    g.finish();
+}
+
 criterion_group!(benches, bench_steps);
-criterion_main!(benches);
+criterion_group! {
+    name = benches_cpu;
+    config = Criterion::default().with_measurement(ThreadCpuTime { wall: WallTime });
+    targets = bench_steps_cpu
+}
+criterion_main!(benches, benches_cpu);

@@ -249,20 +249,22 @@ impl Stepper for Newmark {
                 *a += df * b;
             }
         }
-        let b = self.sys.force_vector();
-        for i in 0..self.rhs.len() {
-            self.rhs[i] = b[i] * f_end + a0 * self.q[i] + a2 * self.v[i] + a3 * self.a[i];
+        let b = self.sys.force_vector().as_slice();
+        let (q, v, a) = (&self.q, &self.v, &self.a);
+        let qva = || q.iter().zip(v).zip(a).map(|((q, v), a)| (*q, *v, *a));
+        for (r, (&bi, (qi, vi, ai))) in self.rhs.iter_mut().zip(b.iter().zip(qva())) {
+            *r = bi * f_end + a0 * qi + a2 * vi + a3 * ai;
         }
         match self.sys.damping() {
             Damping::None => {}
             Damping::Diagonal(d) => {
-                for i in 0..self.rhs.len() {
-                    self.rhs[i] += d[i] * (a1 * self.q[i] + a4 * self.v[i] + a5 * self.a[i]);
+                for (r, (&di, (qi, vi, ai))) in self.rhs.iter_mut().zip(d.iter().zip(qva())) {
+                    *r += di * (a1 * qi + a4 * vi + a5 * ai);
                 }
             }
             Damping::Full(cm) => {
-                for i in 0..self.tmp.len() {
-                    self.tmp[i] = a1 * self.q[i] + a4 * self.v[i] + a5 * self.a[i];
+                for (t, (qi, vi, ai)) in self.tmp.iter_mut().zip(qva()) {
+                    *t = a1 * qi + a4 * vi + a5 * ai;
                 }
                 // rhs += C·tmp
                 for (col, &tj) in cm.as_slice().chunks_exact(self.tmp.len()).zip(&self.tmp) {
@@ -274,12 +276,16 @@ impl Stepper for Newmark {
         }
         self.solve_rhs_into_tmp();
         let (g, dt) = (self.gamma, self.dt);
-        for i in 0..self.tmp.len() {
-            let q1 = self.tmp[i];
-            let acc1 = a0 * (q1 - self.q[i]) - a2 * self.v[i] - a3 * self.a[i];
-            self.v[i] += dt * ((1.0 - g) * self.a[i] + g * acc1);
-            self.a[i] = acc1;
-            self.q[i] = q1;
+        let state = self
+            .q
+            .iter_mut()
+            .zip(self.v.iter_mut())
+            .zip(self.a.iter_mut());
+        for (&q1, ((qi, vi), ai)) in self.tmp.iter().zip(state) {
+            let acc1 = a0 * (q1 - *qi) - a2 * *vi - a3 * *ai;
+            *vi += dt * ((1.0 - g) * *ai + g * acc1);
+            *ai = acc1;
+            *qi = q1;
         }
         self.force = f_end;
         self.n_steps += 1;

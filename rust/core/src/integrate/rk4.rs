@@ -66,6 +66,41 @@ impl Rk4 {
     }
 }
 
+/// qt = q + s·kq, vt = v + s·kv.
+#[inline]
+fn trial(qt: &mut [f64], vt: &mut [f64], q: &[f64], v: &[f64], kq: &[f64], kv: &[f64], s: f64) {
+    for (qt, (q, kq)) in qt.iter_mut().zip(q.iter().zip(kq)) {
+        *qt = q + s * kq;
+    }
+    for (vt, (v, kv)) in vt.iter_mut().zip(v.iter().zip(kv)) {
+        *vt = v + s * kv;
+    }
+}
+
+/// The next trial state from the current one (kq = vt, kv = acc): qt = q + s·vt, vt = v + s·acc.
+#[inline]
+fn trial_in_place(qt: &mut [f64], vt: &mut [f64], q: &[f64], v: &[f64], acc: &[f64], s: f64) {
+    for ((qt, vt), ((q, v), a)) in qt
+        .iter_mut()
+        .zip(vt.iter_mut())
+        .zip(q.iter().zip(v).zip(acc))
+    {
+        *qt = q + s * *vt;
+        *vt = v + s * a;
+    }
+}
+
+/// (kq, kv) += w·(vt, acc).
+#[inline]
+fn accumulate(kq: &mut [f64], kv: &mut [f64], vt: &[f64], acc: &[f64], w: f64) {
+    for (k, x) in kq.iter_mut().zip(vt) {
+        *k += w * x;
+    }
+    for (k, x) in kv.iter_mut().zip(acc) {
+        *k += w * x;
+    }
+}
+
 impl Stepper for Rk4 {
     fn dim(&self) -> usize {
         self.q.len()
@@ -110,43 +145,50 @@ impl Stepper for Rk4 {
         let f_mid = check_force(f_mid)?;
         let f_end = check_force(f_end)?;
         let h = self.dt;
-        let n = self.q.len();
-        // Stage 1: k₁ = (v, acc(q, v, F₀)); accumulate Σ wᵢkᵢ in (kq, kv).
+        // Stage 1: k₁ = (v, acc(q, v, F₀)); (kq, kv) accumulate k₁ + 2k₂ + 2k₃.
         self.sys
             .acceleration(&self.q, &self.v, f_start, &mut self.acc);
-        for i in 0..n {
-            self.kq[i] = self.v[i];
-            self.kv[i] = self.acc[i];
-            self.qt[i] = self.q[i] + 0.5 * h * self.v[i];
-            self.vt[i] = self.v[i] + 0.5 * h * self.acc[i];
-        }
+        self.kq.copy_from_slice(&self.v);
+        self.kv.copy_from_slice(&self.acc);
+        trial(
+            &mut self.qt,
+            &mut self.vt,
+            &self.q,
+            &self.v,
+            &self.v,
+            &self.acc,
+            0.5 * h,
+        );
         // Stage 2: k₂ = (vt, acc(qt, vt, F½)).
         self.sys
             .acceleration(&self.qt, &self.vt, f_mid, &mut self.acc);
-        for i in 0..n {
-            let k2q = self.vt[i];
-            self.kq[i] += 2.0 * k2q;
-            self.kv[i] += 2.0 * self.acc[i];
-            self.qt[i] = self.q[i] + 0.5 * h * k2q;
-            self.vt[i] = self.v[i] + 0.5 * h * self.acc[i];
-        }
+        accumulate(&mut self.kq, &mut self.kv, &self.vt, &self.acc, 2.0);
+        // k₂ of q is the trial q̇ vt itself: qt = q + h/2·vt is formed before vt is overwritten
+        trial_in_place(
+            &mut self.qt,
+            &mut self.vt,
+            &self.q,
+            &self.v,
+            &self.acc,
+            0.5 * h,
+        );
         // Stage 3: k₃ = (vt, acc(qt, vt, F½)).
         self.sys
             .acceleration(&self.qt, &self.vt, f_mid, &mut self.acc);
-        for i in 0..n {
-            let k3q = self.vt[i];
-            self.kq[i] += 2.0 * k3q;
-            self.kv[i] += 2.0 * self.acc[i];
-            self.qt[i] = self.q[i] + h * k3q;
-            self.vt[i] = self.v[i] + h * self.acc[i];
-        }
-        // Stage 4: k₄ = (vt, acc(qt, vt, F₁)).
+        accumulate(&mut self.kq, &mut self.kv, &self.vt, &self.acc, 2.0);
+        trial_in_place(&mut self.qt, &mut self.vt, &self.q, &self.v, &self.acc, h);
+        // Stage 4: k₄ = (vt, acc(qt, vt, F₁)); z += h/6 (k₁ + 2k₂ + 2k₃ + k₄).
         self.sys
             .acceleration(&self.qt, &self.vt, f_end, &mut self.acc);
         let w = h / 6.0;
-        for i in 0..n {
-            self.q[i] += w * (self.kq[i] + self.vt[i]);
-            self.v[i] += w * (self.kv[i] + self.acc[i]);
+        let ks = self
+            .kq
+            .iter()
+            .zip(&self.vt)
+            .zip(self.kv.iter().zip(&self.acc));
+        for ((q, v), ((kq, k4q), (kv, k4v))) in self.q.iter_mut().zip(self.v.iter_mut()).zip(ks) {
+            *q += w * (kq + k4q);
+            *v += w * (kv + k4v);
         }
         self.n_steps += 1;
         if !within_bound(&self.q, &self.v, self.sys.divergence_bound()) {
