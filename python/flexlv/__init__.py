@@ -28,3 +28,13 @@ from flexlv.notch import AdaptiveNotch, NotchFilter, NotchTrackingResult, notch_
 
 __all__ += ["AdaptiveNotch", "NotchFilter", "NotchTrackingResult", "notch_coefficients"]
 __all__ += ["FiniteElementBeam", "FiniteElementCritical"]
+
+from flexlv.response import TimeResponse
+from flexlv.vehicle import Vehicle
+
+__all__ += ["Vehicle", "TimeResponse"]
+
+from flexlv.paradox import DampingParadox, destabilisation_paradox
+from flexlv.response_figures import figures_time_response
+
+__all__ += ["DampingParadox", "destabilisation_paradox", "figures_time_response"]
