@@ -336,3 +336,11 @@ def test_stable_up_to_limit_is_reported_not_nan():
         m.critical_force(p0_max=50.0)
     out = flexlv.critical_force_points([0.2], [3000.0], [3000.0])
     assert out["kind"][0] == 0 and np.isfinite(out["p0"][0])
+
+
+def test_unconverged_sequence_says_so():
+    beam = flexlv.JointedBeam(0.2, 3000.0, 3000.0)
+    short = beam.converged_critical_force(rtol=1e-9, n_max=12)
+    assert not short.tolerance_met and "NOT met" in repr(short)
+    ok = beam.converged_critical_force(rtol=1e-3, n_max=40)
+    assert ok.tolerance_met

@@ -215,6 +215,16 @@ class Convergence:
     n_modes: np.ndarray
     p0: np.ndarray
     results: list
+    rtol: float = 1e-4
+
+    @property
+    def tolerance_met(self) -> bool:
+        """Whether the last two values agree to ``rtol`` (same kind): if not, the largest N
+        tried was not enough and :attr:`converged` is only the best estimate available."""
+        if len(self.results) < 2:
+            return False
+        a, b = self.results[-2], self.results[-1]
+        return bool(abs(a.p0 - b.p0) <= self.rtol * b.p0 and a.kind == b.kind)
 
     @property
     def converged(self) -> CriticalForce:
@@ -250,7 +260,8 @@ class Convergence:
 
     def __repr__(self) -> str:
         rows = ", ".join(f"N={n}: {p:.6g}" for n, p in zip(self.n_modes, self.p0))
-        return f"Convergence({rows})"
+        flag = "" if self.tolerance_met else f", rtol={self.rtol:g} NOT met"
+        return f"Convergence({rows}{flag})"
 
 
 def _damping_vector(damping, n: int) -> list | None:
@@ -459,7 +470,9 @@ class JointedBeam:
                 as_int("n_max", n_max, 1, 100),
             )
         ]
-        return Convergence(np.array([r.n_modes for r in res]), np.array([r.p0 for r in res]), res)
+        return Convergence(
+            np.array([r.n_modes for r in res]), np.array([r.p0 for r in res]), res, rtol=float(rtol)
+        )
 
     def __repr__(self) -> str:
         return f"JointedBeam(l1={self.l1:g}, kr={self.kr:g}, ks={self.ks:g})"
