@@ -6,6 +6,9 @@ use flexlv_core::{CoreError, CoreResult};
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 
+/// A 1-D float64 numpy array.
+type Block<'py> = Bound<'py, PyArray1<f64>>;
+
 /// Blocks at least this long are filtered with the GIL released.
 const DETACH_MIN: usize = 4096;
 
@@ -69,7 +72,7 @@ impl PyNotchFilter {
         &mut self,
         py: Python<'py>,
         x: PyReadonlyArray1<'py, f64>,
-    ) -> PyCoreResult<Bound<'py, PyArray1<f64>>> {
+    ) -> PyCoreResult<Block<'py>> {
         let xs = contiguous(&x)?;
         let (c, state) = (self.coeffs, &mut self.state);
         let y = maybe_detach(py, xs.len(), || {
@@ -128,7 +131,7 @@ impl PyAdaptiveNotch {
         py: Python<'py>,
         x: PyReadonlyArray1<'py, f64>,
         record: bool,
-    ) -> PyCoreResult<(Bound<'py, PyArray1<f64>>, Option<Bound<'py, PyArray1<f64>>>)> {
+    ) -> PyCoreResult<(Block<'py>, Option<Block<'py>>)> {
         let xs = contiguous(&x)?;
         let inner = &mut self.inner;
         let (y, alpha) = maybe_detach(py, xs.len(), || -> CoreResult<_> {

@@ -31,6 +31,9 @@
 //! [`STATE_LIMIT`] (1e150) is restarted from zero ([`AdaptiveNotch::restarts`] counts them;
 //! never seen in normal tracking).
 
+// `!(a <= b)` is deliberate throughout: unlike `a > b` it is true for NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 mod adaptive;
 mod fixed;
 
