@@ -113,3 +113,28 @@ fn non_finite_samples_are_rejected_and_leave_the_state_untouched() {
         }
     }
 }
+
+#[test]
+fn switching_coefficients_cannot_overflow_the_delay_line() {
+    // The direct form is not stable under arbitrary switching of α: alternating ±ALPHA_MAX with
+    // β = 0.9 grows like 2.29ⁿ per pair of samples. The STATE_LIMIT guard restarts it instead.
+    use flexlv_core::notch::STATE_LIMIT;
+    let up = NotchCoefficients::from_alpha_beta(ALPHA_MAX, 0.9).unwrap();
+    let down = NotchCoefficients::from_alpha_beta(-ALPHA_MAX, 0.9).unwrap();
+    let mut s = NotchState::default();
+    let (mut peak, mut drops) = (0.0f64, 0);
+    let mut last = 0.0f64;
+    for n in 0..100_000 {
+        let c = if n % 2 == 0 { &up } else { &down };
+        let y = s.process(c, 1.0);
+        assert!(y.is_finite());
+        assert!(y.abs() <= STATE_LIMIT);
+        peak = peak.max(y.abs());
+        if y.abs() < 1e-3 * last {
+            drops += 1;
+        }
+        last = y.abs();
+    }
+    assert!(peak > 1e100, "the switching really does grow: {peak}");
+    assert!(drops > 10, "and the guard restarts the delay line: {drops}");
+}
