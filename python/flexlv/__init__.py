@@ -9,7 +9,20 @@ The numeric work runs in a Rust core (``flexlv._core``); this package is the pub
 """
 
 from flexlv._core import ConvergenceError, DivergenceError, __version__
-from flexlv.notch import AdaptiveNotch, NotchFilter, NotchTrackingResult, notch_coefficients
+from flexlv.structure import (
+    Convergence,
+    CriticalForce,
+    FrequencySweep,
+    JointedBeam,
+    Modes,
+    RitzModel,
+    critical_force_points,
+)
 
 __all__ = ["ConvergenceError", "DivergenceError", "__version__"]
+__all__ += ["JointedBeam", "Modes", "RitzModel", "CriticalForce", "FrequencySweep", "Convergence"]
+__all__ += ["critical_force_points"]
+
+from flexlv.notch import AdaptiveNotch, NotchFilter, NotchTrackingResult, notch_coefficients
+
 __all__ += ["AdaptiveNotch", "NotchFilter", "NotchTrackingResult", "notch_coefficients"]
