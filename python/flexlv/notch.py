@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from flexlv import _core
+from flexlv._validate import as_finite_float
 
 __all__ = [
     "notch_coefficients",
@@ -38,14 +39,10 @@ __all__ = [
 
 
 def _real(name: str, value, *, positive: bool = False) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a real number, got {value!r}") from None
-    if not math.isfinite(v) or (positive and not v > 0):
-        allowed = "a finite number > 0" if positive else "a finite number"
-        raise ValueError(f"{name} = {v} is out of range; allowed: {allowed}")
-    return v
+    """A finite real scalar (ranges that depend on other parameters are checked by the core)."""
+    if positive:
+        return as_finite_float(name, value, 0.0, math.inf, allowed=f"{name} > 0", open_lo=True)
+    return as_finite_float(name, value, allowed="a finite real number")
 
 
 def _block(x) -> np.ndarray:
