@@ -54,12 +54,13 @@ def python_frls(x, fs, f0, bw, lam=0.998, p0=1e-4, p_max=1e-2):
 
 
 def median_time(fn, repeat):
+    """(median, best) wall time of ``repeat`` calls."""
     times = []
     for _ in range(repeat):
         t0 = time.perf_counter()
         fn()
         times.append(time.perf_counter() - t0)
-    return statistics.median(times)
+    return statistics.median(times), min(times)
 
 
 def main():
@@ -73,21 +74,26 @@ def main():
     y_py = python_frls(x[:20_000], FS, 35.0, BW)
     agree = float(np.max(np.abs(y_rust - y_py)))
 
-    rust = median_time(lambda: AdaptiveNotch(fs=FS, f0=35.0, bandwidth=BW).process(x), 7)
-    py = median_time(lambda: python_frls(x[:N_PY], FS, 35.0, BW), 3) * (N / N_PY)
-    lf = median_time(lambda: signal.lfilter(b, a, x), 7)
-    fixed = median_time(lambda: NotchFilter(F, BW, FS).process(x), 7)
-
-    rate = {k: N / v for k, v in
-            {"flexlv AdaptiveNotch": rust, "python FRLS loop": py,
-             "scipy lfilter (fixed)": lf, "flexlv NotchFilter (fixed)": fixed}.items()}
-    print(f"block of {N:.0e} samples, median of repeated runs; python loop timed on {N_PY:.0e}")
+    runs = {
+        "flexlv AdaptiveNotch": median_time(lambda: AdaptiveNotch(fs=FS, f0=35.0, bandwidth=BW).process(x), 7),
+        "python FRLS loop": tuple(
+            t * N / N_PY for t in median_time(lambda: python_frls(x[:N_PY], FS, 35.0, BW), 3)
+        ),
+        "scipy lfilter (fixed)": median_time(lambda: signal.lfilter(b, a, x), 7),
+        "flexlv NotchFilter (fixed)": median_time(lambda: NotchFilter(F, BW, FS).process(x), 7),
+    }
+    med = {k: N / v[0] for k, v in runs.items()}
+    best = {k: N / v[1] for k, v in runs.items()}
+    print(f"block of {N:.0e} samples; python loop timed on {N_PY:.0e} samples")
     print(f"flexlv vs python loop: max |difference| of outputs on 2e4 samples = {agree:.2e}")
-    for k, v in rate.items():
-        print(f"  {k:28s} {v / 1e6:8.2f} Msamples/s   {1e9 / v:8.1f} ns/sample")
-    print(f"ratio flexlv adaptive / python FRLS loop : {rate['flexlv AdaptiveNotch'] / rate['python FRLS loop']:8.1f}x")
-    print(f"ratio flexlv adaptive / scipy lfilter    : {rate['flexlv AdaptiveNotch'] / rate['scipy lfilter (fixed)']:8.2f}x")
-    print(f"ratio flexlv fixed    / scipy lfilter    : {rate['flexlv NotchFilter (fixed)'] / rate['scipy lfilter (fixed)']:8.2f}x")
+    print(f"  {'':28s} {'median':>16s} {'best':>16s}")
+    for k in runs:
+        print(f"  {k:28s} {med[k] / 1e6:9.2f} Msample/s {best[k] / 1e6:9.2f} Msample/s"
+              f"   ({1e9 / med[k]:.1f} / {1e9 / best[k]:.1f} ns/sample)")
+    for num, den in [("flexlv AdaptiveNotch", "python FRLS loop"),
+                     ("flexlv AdaptiveNotch", "scipy lfilter (fixed)"),
+                     ("flexlv NotchFilter (fixed)", "scipy lfilter (fixed)")]:
+        print(f"ratio {num} / {den}: median {med[num] / med[den]:.2f}x, best {best[num] / best[den]:.2f}x")
 
 
 if __name__ == "__main__":

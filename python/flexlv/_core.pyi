@@ -1,13 +1,14 @@
 """Type stub of the Rust extension ``flexlv._core`` (each stage adds its section)."""
 
+import numpy as np
+import numpy.typing as npt
+
 __version__: str
 
 class ConvergenceError(RuntimeError): ...
 class DivergenceError(RuntimeError): ...
 
 # --- notch (issue 4): lattice notch and FRLS adaptive notch ------------------------------------
-import numpy as np
-import numpy.typing as npt
 
 def notch_coefficients(
     f0: float, bandwidth: float, fs: float
