@@ -18,6 +18,7 @@ from flexlv.structure import (
     RitzModel,
     critical_force_points,
 )
+from flexlv.maps import MapConvergence, StabilityMap, frequency_sweep, stability_map
 
 __all__ = [
     "ConvergenceError",
@@ -30,4 +31,8 @@ __all__ = [
     "FrequencySweep",
     "Convergence",
     "critical_force_points",
+    "StabilityMap",
+    "MapConvergence",
+    "stability_map",
+    "frequency_sweep",
 ]

@@ -4,14 +4,103 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
-__all__ = ["main"]
+__all__ = ["main", "parse_axis"]
 
 
 def _cmd_paper(args: argparse.Namespace) -> int:
     from flexlv import paper
 
     paper.run(out=args.out, progress=not args.quiet)
+    return 0
+
+
+def parse_axis(name: str, text: str):
+    """An axis from the command line: ``a:b:n`` (n log-spaced values from a to b, a, b > 0),
+    ``lin:a:b:n`` (linearly spaced), ``x,y,z`` (a list) or ``x`` (one value)."""
+    import numpy as np
+
+    t = text.strip()
+    try:
+        if ":" in t:
+            parts = t.split(":")
+            lin = parts[0].lower() == "lin"
+            if lin:
+                parts = parts[1:]
+            if len(parts) != 3:
+                raise ValueError("a range needs three fields a:b:n")
+            a, b = float(parts[0]), float(parts[1])
+            n = int(parts[2])
+            if n < 1:
+                raise ValueError("n must be >= 1")
+            if lin:
+                return np.linspace(a, b, n)
+            if not (a > 0 and b > 0):
+                raise ValueError("a log-spaced range needs a > 0 and b > 0 (use lin:a:b:n otherwise)")
+            return np.logspace(np.log10(a), np.log10(b), n)
+        return np.array([float(v) for v in t.split(",") if v.strip()], dtype=float)
+    except ValueError as exc:
+        raise ValueError(
+            f"--{name.replace('_', '-')} {text!r}: {exc}; expected a:b:n (log-spaced), "
+            "lin:a:b:n, or a comma-separated list"
+        ) from None
+
+
+def _cmd_map(args: argparse.Namespace) -> int:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from flexlv.maps import MapConvergence, stability_map
+
+    l1 = parse_axis("l1", args.l1)
+    kr = parse_axis("kr", args.kr)
+    ks = parse_axis("ks", args.ks)
+    out = Path(args.out)
+    progress = False if args.quiet else "auto"
+    client = None
+    executor = None
+    if args.scheduler:
+        from distributed import Client
+
+        client = Client(args.scheduler)
+        executor = client.get_executor()
+    try:
+        runs = [args.n_modes] + ([args.converge] if args.converge else [])
+        maps = []
+        for n in runs:
+            ckpt = None if args.no_checkpoint else out / f".checkpoint_N{n}.flexlv"
+            out.mkdir(parents=True, exist_ok=True)
+            m = stability_map(l1, kr, ks, n_modes=n, n_monitor=args.n_monitor, executor=executor,
+                              progress=progress, checkpoint=ckpt, chunk_size=args.chunk_size)
+            path = m.save(out / f"stability_map_N{n}.npz")
+            maps.append(m)
+            if not args.quiet:
+                print(f"wrote {path}")
+        m = maps[0]
+        for i, l in enumerate(m.l1):
+            fig = m.plot(l1_index=i, style=args.style)
+            path = out / f"p0cr_l1_{l:g}_N{m.n_modes}.png"
+            fig.savefig(path, dpi=120)
+            plt.close(fig)
+            if not args.quiet:
+                print(f"wrote {path}")
+        if len(maps) == 2:
+            conv = MapConvergence(low=m, high=maps[1])
+            fig = conv.plot(rtol=args.rtol)
+            path = out / f"convergence_N{m.n_modes}_vs_N{maps[1].n_modes}.png"
+            fig.savefig(path, dpi=120)
+            plt.close(fig)
+            if not args.quiet:
+                print(f"wrote {path}")
+                print(conv)
+        if not args.quiet:
+            print(m)
+    finally:
+        if client is not None:
+            client.close()
     return 0
 
 
@@ -22,6 +111,30 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="out/paper", help="output folder (default: out/paper)")
     p.add_argument("--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=_cmd_paper)
+
+    p = sub.add_parser(
+        "map",
+        help="stability map P0cr over l1 x kr x ks (data file + one figure per l1)",
+        description="Critical follower force over the grid l1 x kr x ks (paper Figs. 7-10). Axes: "
+        "a:b:n = n log-spaced values from a to b, lin:a:b:n = linearly spaced, x,y,z = a list. "
+        "Reruns with the same arguments resume from the checkpoint in --out.",
+    )
+    p.add_argument("--l1", default="0.2,0.4,0.6,0.8", help="joint positions (default: 0.2,0.4,0.6,0.8)")
+    p.add_argument("--kr", default="1:1e4:41", help="rotational stiffness (default: 1:1e4:41)")
+    p.add_argument("--ks", default="1e2:1e4:21", help="shear stiffness (default: 1e2:1e4:21)")
+    p.add_argument("--n-modes", type=int, default=8, help="Ritz modes N (default: 8, as the paper)")
+    p.add_argument("--n-monitor", type=int, default=4, help="monitored frequencies (default: 4)")
+    p.add_argument("--converge", type=int, default=None, metavar="N",
+                   help="also compute the map at N modes and plot where --n-modes is not converged")
+    p.add_argument("--rtol", type=float, default=0.01, help="convergence threshold (default: 0.01)")
+    p.add_argument("--style", choices=("heatmap", "surface"), default="heatmap")
+    p.add_argument("--chunk-size", type=int, default=None, help="configurations per chunk")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="run the chunks on a Dask distributed cluster (scheduler address)")
+    p.add_argument("--no-checkpoint", action="store_true", help="do not write or reuse a checkpoint")
+    p.add_argument("--out", default="out/map", help="output folder (default: out/map)")
+    p.add_argument("--quiet", action="store_true", help="no progress output")
+    p.set_defaults(func=_cmd_map)
     return parser
 
 

@@ -1,0 +1,125 @@
+"""Append-only checkpoint file for chunked grid computations (used by :mod:`flexlv.maps`).
+
+Layout (little-endian)::
+
+    MAGIC (16 bytes) | header length (uint32) | header (JSON, utf-8)
+    record*          : b"CHNK" | start (int64) | count (int64) | payload length (uint32)
+                       | payload (an ``.npz`` archive, no pickles) | crc32 of payload (uint32)
+
+Each finished chunk is appended as one record and flushed to disk (``fsync``) before the
+computation goes on, so an interruption loses at most the chunks still running. A torn last
+record (the process died while writing it) fails its length or CRC check; it is dropped and the
+file is truncated back to the last good record before new records are appended.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import struct
+import zlib
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["Checkpoint"]
+
+MAGIC = b"FLEXLV-CKPT-v1\n\x00"
+_REC = b"CHNK"
+_REC_HEAD = struct.Struct("<4sqqI")
+_CRC = struct.Struct("<I")
+
+
+def _encode(arrays: dict) -> bytes:
+    buf = io.BytesIO()
+    np.savez(buf, **arrays)
+    return buf.getvalue()
+
+
+def _decode(payload: bytes) -> dict:
+    with np.load(io.BytesIO(payload), allow_pickle=False) as z:
+        return {k: z[k] for k in z.files}
+
+
+class Checkpoint:
+    """An append-only record file of finished chunks, tied to one set of arguments.
+
+    Parameters
+    ----------
+    path : path-like
+        The checkpoint file (created if missing).
+    header : dict
+        JSON-serialisable description of the computation (its ``"key"`` entry identifies the
+        arguments). An existing file written for a different key raises ``ValueError``.
+
+    Attributes
+    ----------
+    records : list of (start, count, dict of ndarray)
+        The finished chunks read back from an existing file.
+    """
+
+    def __init__(self, path, header: dict):
+        self.path = Path(path)
+        self.header = header
+        self.records: list = []
+        if self.path.exists() and self.path.stat().st_size > 0:
+            self._read_existing()
+        else:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            h = json.dumps(header, sort_keys=True).encode()
+            with open(self.path, "wb") as f:
+                f.write(MAGIC + struct.pack("<I", len(h)) + h)
+                f.flush()
+                os.fsync(f.fileno())
+
+    def _read_existing(self) -> None:
+        data = self.path.read_bytes()
+        if not data.startswith(MAGIC) or len(data) < len(MAGIC) + 4:
+            raise ValueError(f"checkpoint: {self.path} is not a flexlv checkpoint file")
+        (hlen,) = struct.unpack_from("<I", data, len(MAGIC))
+        off = len(MAGIC) + 4
+        try:
+            old = json.loads(data[off : off + hlen].decode())
+        except (UnicodeDecodeError, json.JSONDecodeError):
+            raise ValueError(f"checkpoint: {self.path} has a damaged header") from None
+        if old.get("key") != self.header.get("key"):
+            raise ValueError(
+                f"checkpoint: {self.path} was written for other arguments "
+                f"({_describe(old)}); this call is ({_describe(self.header)}). "
+                "Use another checkpoint path or delete the file."
+            )
+        off += hlen
+        good = off
+        while off + _REC_HEAD.size <= len(data):
+            tag, start, count, plen = _REC_HEAD.unpack_from(data, off)
+            end = off + _REC_HEAD.size + plen + _CRC.size
+            if tag != _REC or end > len(data):
+                break
+            payload = data[off + _REC_HEAD.size : off + _REC_HEAD.size + plen]
+            (crc,) = _CRC.unpack_from(data, end - _CRC.size)
+            if crc != zlib.crc32(payload):
+                break
+            try:
+                arrays = _decode(payload)
+            except Exception:  # a corrupt archive with a matching CRC: treat as torn
+                break
+            self.records.append((int(start), int(count), arrays))
+            off = good = end
+        if good < len(data):  # drop a torn tail so that new records follow the last good one
+            with open(self.path, "r+b") as f:
+                f.truncate(good)
+
+    def append(self, start: int, count: int, arrays: dict) -> None:
+        """Write one finished chunk (points ``start .. start + count - 1``) and flush it to disk."""
+        payload = _encode(arrays)
+        rec = _REC_HEAD.pack(_REC, start, count, len(payload)) + payload + _CRC.pack(zlib.crc32(payload))
+        with open(self.path, "ab") as f:
+            f.write(rec)
+            f.flush()
+            os.fsync(f.fileno())
+
+
+def _describe(h: dict) -> str:
+    keys = ("shape", "n_modes", "n_monitor", "flexlv_version")
+    return ", ".join(f"{k}={h.get(k)}" for k in keys)
