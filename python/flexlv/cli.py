@@ -53,11 +53,13 @@ def _cmd_map(args: argparse.Namespace) -> int:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from flexlv.maps import MapConvergence, stability_map
+    from flexlv.maps import MapConvergence, check_map_arguments, stability_map
 
     l1 = parse_axis("l1", args.l1)
     kr = parse_axis("kr", args.kr)
     ks = parse_axis("ks", args.ks)
+    for n in [args.n_modes] + ([args.converge] if args.converge else []):
+        check_map_arguments(l1, kr, ks, n, args.n_monitor, args.chunk_size)  # before any output
     out = Path(args.out)
     progress = False if args.quiet else "auto"
     client = None

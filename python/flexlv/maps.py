@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import hashlib
+import os
 import sys
 from collections import Counter
 from dataclasses import dataclass, field
@@ -89,6 +90,24 @@ def _axes(l1, kr, ks) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     )
 
 
+def check_map_arguments(l1, kr, ks, n_modes=8, n_monitor=4, chunk_size=None):
+    """Validated ``(l1, kr, ks, n_modes, n_monitor, chunk_size)`` of :func:`stability_map`.
+
+    Raises
+    ------
+    ValueError
+        Naming the parameter and its allowed range.
+    """
+    a1, ar, as_ = _axes(l1, kr, ks)
+    n = as_int("n_modes", n_modes, 1, 100)
+    nm = as_int("n_monitor", n_monitor, 1, n)
+    cs = DEFAULT_CHUNK_SIZE if chunk_size is None else as_int("chunk_size", chunk_size, 1, 2**40)
+    total = a1.size * ar.size * as_.size
+    if total > 50_000_000:
+        raise ValueError(f"l1, kr, ks: the grid has {total} configurations; allowed: at most 5e7 per call")
+    return a1, ar, as_, n, nm, cs
+
+
 def _map_key(l1, kr, ks, n_modes: int, n_monitor: int) -> str:
     h = hashlib.sha256()
     for a in (l1, kr, ks):
@@ -101,12 +120,31 @@ def _map_key(l1, kr, ks, n_modes: int, n_monitor: int) -> str:
 # ----------------------------------------------------------------------------------------------
 # the unit of work (module level so that it pickles for process pools and Dask)
 # ----------------------------------------------------------------------------------------------
+# rayon's global thread pool does not survive fork(): a forked child (e.g. a worker of a
+# fork-based ProcessPoolExecutor) that enters the parallel core waits forever for threads that
+# do not exist in it. Such children compute their chunk one configuration at a time instead
+# (the same core routine; one process per worker is the parallelism there).
+_FORKED = False
+
+
+def _mark_forked() -> None:
+    global _FORKED
+    _FORKED = True
+
+
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_mark_forked)
+
+
 def compute_chunk(l1: np.ndarray, kr: np.ndarray, ks: np.ndarray, n_modes: int, n_monitor: int) -> dict:
     """P0cr of the configurations ``(l1[i], kr[i], ks[i])``: one call of the parallel core.
 
     Returns the arrays of :func:`flexlv.critical_force_points`, with ``error`` as a unicode array
-    (``""`` where the configuration has a result).
+    (``""`` where the configuration has a result). In a forked child process the
+    configurations are computed one by one (:func:`compute_chunk_sequential`).
     """
+    if _FORKED:
+        return compute_chunk_sequential(l1, kr, ks, n_modes, n_monitor)
     r = critical_force_points(l1, kr, ks, n_modes=n_modes, n_monitor=n_monitor)
     return {
         "p0": np.asarray(r["p0"], dtype=float),
@@ -116,6 +154,32 @@ def compute_chunk(l1: np.ndarray, kr: np.ndarray, ks: np.ndarray, n_modes: int, 
         "frequency": np.asarray(r["frequency"], dtype=float),
         "error": np.array([e or "" for e in r["error"]], dtype=str),
     }
+
+
+def compute_chunk_sequential(l1, kr, ks, n_modes: int, n_monitor: int) -> dict:
+    """Same as :func:`compute_chunk`, one :meth:`RitzModel.critical_force` call per configuration
+    (no thread pool: safe in forked processes)."""
+    n = len(l1)
+    out = {
+        "p0": np.full(n, np.inf),
+        "kind": np.full(n, KIND_NONE, dtype=np.int8),
+        "mode_a": np.zeros(n, dtype=np.int16),
+        "mode_b": np.zeros(n, dtype=np.int16),
+        "frequency": np.zeros(n),
+    }
+    err = [""] * n
+    for i in range(n):
+        try:
+            c = JointedBeam(l1[i], kr[i], ks[i]).ritz(n_modes).critical_force(n_monitor=n_monitor)
+        except flexlv.ConvergenceError as exc:
+            err[i] = str(exc)
+            continue
+        out["p0"][i] = c.p0
+        out["kind"][i] = KIND_FLUTTER if c.kind == "flutter" else KIND_DIVERGENCE
+        out["mode_a"][i], out["mode_b"][i] = c.modes
+        out["frequency"][i] = c.frequency
+    out["error"] = np.array(err, dtype=str)
+    return out
 
 
 def _tasks(done: np.ndarray, chunk_size: int) -> list[tuple[int, int]]:
@@ -135,6 +199,14 @@ def _tasks(done: np.ndarray, chunk_size: int) -> list[tuple[int, int]]:
     return out
 
 
+def _check_progress(progress) -> str:
+    if isinstance(progress, (bool, np.bool_)) or (isinstance(progress, str) and progress == "auto"):
+        return "builtin"
+    if callable(progress) and not isinstance(progress, str):
+        return "callback"
+    raise ValueError(f"progress must be True, False, 'auto' or a callable, got {progress!r}")
+
+
 class _Progress:
     """tqdm bar, a user callback ``progress(n_done, n_total)``, or nothing."""
 
@@ -143,15 +215,13 @@ class _Progress:
         self.bar = None
         self.done = initial
         self.total = total
-        if callable(progress) and not isinstance(progress, (bool, str)):
+        if _check_progress(progress) == "callback":
             self.callback = progress
             return
         if progress == "auto":
             show = bool(getattr(sys.stderr, "isatty", lambda: False)())
-        elif isinstance(progress, (bool, np.bool_)):
-            show = bool(progress)
         else:
-            raise ValueError(f"progress must be True, False, 'auto' or a callable, got {progress!r}")
+            show = bool(progress)
         if show:
             from tqdm.auto import tqdm
 
@@ -219,15 +289,11 @@ def stability_map(
     ValueError
         Bad axes (not 1-D, empty, non-finite, out of range) or options, before any work starts.
     """
-    a1, ar, as_ = _axes(l1, kr, ks)
-    n = as_int("n_modes", n_modes, 1, 100)
-    nm = as_int("n_monitor", n_monitor, 1, n)
-    total = a1.size * ar.size * as_.size
-    cs = DEFAULT_CHUNK_SIZE if chunk_size is None else as_int("chunk_size", chunk_size, 1, 2**40)
+    a1, ar, as_, n, nm, cs = check_map_arguments(l1, kr, ks, n_modes, n_monitor, chunk_size)
     if executor is not None and not callable(getattr(executor, "submit", None)):
         raise ValueError(f"executor must be a concurrent.futures.Executor (has .submit), got {executor!r}")
-    if total > 50_000_000:
-        raise ValueError(f"the grid has {total} configurations; allowed: at most 5e7 per call")
+    _check_progress(progress)
+    total = a1.size * ar.size * as_.size
     shape = (a1.size, ar.size, as_.size)
     L, R, S = (g.ravel() for g in np.meshgrid(a1, ar, as_, indexing="ij"))
 

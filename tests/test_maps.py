@@ -1,0 +1,190 @@
+"""Stability maps (issue 3): every entry is a single critical_force call; all engines agree."""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import flexlv
+from flexlv import maps
+
+L1 = np.array([0.25, 0.8])
+KR = np.logspace(0, 4, 7)
+KS = np.logspace(2, 4, 4)
+
+
+def _assert_same_map(a: flexlv.StabilityMap, b: flexlv.StabilityMap) -> None:
+    """Bit-for-bit identical results (NaN/inf included)."""
+    for name in ("l1", "kr", "ks", "p0cr", "kind_code", "modes", "frequency", "error"):
+        x, y = getattr(a, name), getattr(b, name)
+        assert x.shape == y.shape, name
+        if x.dtype.kind == "f":
+            assert np.array_equal(x, y, equal_nan=True), name
+        else:
+            assert np.array_equal(x, y), name
+    assert (a.n_modes, a.n_monitor) == (b.n_modes, b.n_monitor)
+
+
+@pytest.fixture(scope="module")
+def reference() -> flexlv.StabilityMap:
+    """The serial map: one configuration per core call."""
+    return flexlv.stability_map(L1, KR, KS, progress=False, chunk_size=1)
+
+
+def test_shape_axes_and_types(reference):
+    m = reference
+    assert m.p0cr.shape == (2, 7, 4) == m.kind_code.shape == m.frequency.shape
+    assert m.modes.shape == (2, 7, 4, 2)
+    assert np.array_equal(m.l1, L1) and np.array_equal(m.kr, KR) and np.array_equal(m.ks, KS)
+    assert np.all(np.isfinite(m.p0cr)) and np.all(m.p0cr > 0)
+    assert set(np.unique(m.kind)) <= {"flutter", "divergence"}
+    fl = m.kind_code == maps.KIND_FLUTTER
+    assert np.all(m.modes[..., 1][fl] > m.modes[..., 0][fl])  # a pair of distinct modes meets
+    assert np.all(m.frequency[~fl] == 0.0) and np.all(m.frequency[fl] > 0)
+    assert sum(m.counts().values()) == m.p0cr.size
+    assert "StabilityMap(2 x 7 x 4" in repr(m)
+
+
+@pytest.mark.parametrize("n_modes", [8, 12])
+def test_every_entry_is_a_single_critical_force_call(n_modes):
+    rng = np.random.default_rng(3 + n_modes)
+    l1 = np.sort(rng.uniform(0.05, 0.95, 3))
+    kr = np.sort(10 ** rng.uniform(-1, 5, 5))
+    ks = np.sort(10 ** rng.uniform(1, 5, 3))
+    m = flexlv.stability_map(l1, kr, ks, n_modes=n_modes, progress=False, chunk_size=7)
+    for _ in range(8):
+        i, j, k = (int(rng.integers(s)) for s in m.shape)
+        c = flexlv.JointedBeam(l1[i], kr[j], ks[k]).ritz(n_modes).critical_force(n_monitor=4)
+        assert m.p0cr[i, j, k] == c.p0
+        assert m.kind[i, j, k] == c.kind
+        assert tuple(m.modes[i, j, k]) == c.modes
+        assert m.frequency[i, j, k] == c.frequency
+        assert m.critical(i, j, k) == c
+
+
+def test_chunking_and_local_executors_agree(reference):
+    _assert_same_map(flexlv.stability_map(L1, KR, KS, progress=False), reference)  # one chunk
+    _assert_same_map(flexlv.stability_map(L1, KR, KS, progress=False, chunk_size=5), reference)
+    with cf.ThreadPoolExecutor(2) as ex:
+        _assert_same_map(flexlv.stability_map(L1, KR, KS, executor=ex, progress=False, chunk_size=6), reference)
+    with cf.ProcessPoolExecutor(2) as ex:
+        _assert_same_map(flexlv.stability_map(L1, KR, KS, executor=ex, progress=False, chunk_size=9), reference)
+
+
+def test_single_thread_core_agrees(reference, tmp_path):
+    """RAYON_NUM_THREADS=1 (a truly serial core) in a subprocess gives the same bits."""
+    out = tmp_path / "serial.npz"
+    code = (
+        "import numpy as np, flexlv, sys;"
+        "m = flexlv.stability_map(np.array(%r), np.logspace(0, 4, 7), np.logspace(2, 4, 4), progress=False);"
+        "m.save(sys.argv[1])" % (L1.tolist(),)
+    )
+    env = dict(os.environ, RAYON_NUM_THREADS="1")
+    subprocess.run([sys.executable, "-c", code, str(out)], check=True, env=env, timeout=120)
+    _assert_same_map(flexlv.StabilityMap.load(out), reference)
+
+
+def test_dask_local_cluster_agrees(reference):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster, distributed.Client(cluster, timeout="60s") as client:
+        m = flexlv.stability_map(L1, KR, KS, executor=client.get_executor(), progress=False, chunk_size=8)
+        assert len(client.scheduler_info()["workers"]) == 2
+    _assert_same_map(m, reference)
+
+
+def test_save_load_roundtrip(reference, tmp_path):
+    p = reference.save(tmp_path / "sub" / "m.npz")
+    _assert_same_map(flexlv.StabilityMap.load(p), reference)
+    np.savez(tmp_path / "other.npz", x=np.zeros(3))
+    with pytest.raises(ValueError, match="not a flexlv stability map"):
+        flexlv.StabilityMap.load(tmp_path / "other.npz")
+    with pytest.raises(ValueError, match="path"):
+        flexlv.StabilityMap.load(tmp_path / "missing.npz")
+
+
+def test_instability_labels_follow_kind_and_modes(reference):
+    t = reference.instability
+    for idx in np.ndindex(reference.shape):
+        a, b = reference.modes[idx]
+        if reference.kind_code[idx] == maps.KIND_DIVERGENCE:
+            assert t[idx] == "divergence"
+        else:
+            assert t[idx] == (f"flutter {a}-{b}" if b == a + 1 and a <= 3 else "flutter (other)")
+
+
+def test_convergence_layer(reference):
+    conv = reference.convergence(n_modes=12, progress=False)
+    assert conv.high.n_modes == 12
+    direct = flexlv.stability_map(L1, KR, KS, n_modes=12, progress=False)
+    _assert_same_map(conv.high, direct)
+    expect = (reference.p0cr - direct.p0cr) / direct.p0cr
+    assert np.array_equal(conv.relative_difference, expect)
+    nc = conv.not_converged(0.01)
+    assert np.array_equal(nc, (np.abs(expect) > 0.01) | (reference.instability != direct.instability))
+    s = conv.summary(0.01)
+    assert set(s) == {"0.25", "0.8"}
+    assert s["0.8"]["not_converged_fraction"] == pytest.approx(nc[1].mean())
+    with pytest.raises(ValueError, match="same axes"):
+        maps.MapConvergence(low=reference, high=flexlv.stability_map(L1, KR[:3], KS, progress=False))
+
+
+def test_plots_draw(reference, tmp_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig = reference.plot()
+    assert sum(ax.get_visible() and ax.get_label() != "<colorbar>" for ax in fig.axes) >= 2
+    fig.savefig(tmp_path / "a.png", dpi=30)
+    assert (tmp_path / "a.png").stat().st_size > 1000
+    fig = reference.plot(l1_index=1, style="surface")
+    assert fig.axes[0].name == "3d"
+    fig = reference.convergence(n_modes=10, progress=False).plot(rtol=0.01)
+    assert len([a for a in fig.axes if a.get_visible()]) >= 2
+    plt.close("all")
+    with pytest.raises(ValueError, match="style"):
+        reference.plot(style="bars")
+    with pytest.raises(ValueError, match="l1_index"):
+        reference.plot(l1_index=5)
+
+
+def test_frequency_sweep_one_configuration():
+    s = flexlv.frequency_sweep(0.2, 3000.0, 3000.0, n_points=50)
+    c = flexlv.JointedBeam(0.2, 3000.0, 3000.0).critical_force()
+    assert s.critical == c and c.kind == "flutter" and c.modes == (1, 2)
+    assert s.p0[-1] == pytest.approx(1.15 * c.p0)
+    lam = flexlv.JointedBeam(0.2, 3000.0, 3000.0).roots(8)
+    assert np.allclose(s.frequencies[0].real, (lam / lam[0]) ** 2, rtol=1e-10)
+    with pytest.raises(ValueError, match="n_points"):
+        flexlv.frequency_sweep(0.2, 3000.0, 3000.0, n_points=1)
+    with pytest.raises(ValueError, match="p0_max"):
+        flexlv.frequency_sweep(0.2, 3000.0, 3000.0, p0_max=-1.0)
+
+
+def test_fork_process_pool_after_the_parallel_core_ran(reference):
+    """rayon's pool does not survive fork(): forked workers fall back to one call per point."""
+    import multiprocessing as mp
+
+    flexlv.critical_force_points(L1.repeat(4), np.repeat(10.0, 8), np.repeat(100.0, 8))  # pool up
+    with cf.ProcessPoolExecutor(2, mp_context=mp.get_context("fork")) as ex:
+        m = flexlv.stability_map(L1, KR, KS, executor=ex, progress=False, chunk_size=9)
+    _assert_same_map(m, reference)
+
+
+def test_sequential_chunk_equals_parallel_chunk():
+    rng = np.random.default_rng(11)
+    l1 = rng.uniform(0.05, 0.95, 12)
+    kr = 10 ** rng.uniform(-1, 5, 12)
+    ks = 10 ** rng.uniform(1, 5, 12)
+    a = maps.compute_chunk(l1, kr, ks, 8, 4)
+    b = maps.compute_chunk_sequential(l1, kr, ks, 8, 4)
+    for k in a:
+        assert a[k].dtype == b[k].dtype and np.array_equal(a[k], b[k]), k

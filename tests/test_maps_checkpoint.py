@@ -1,0 +1,166 @@
+"""Checkpointed stability maps: an interrupted sweep resumes and loses no finished work."""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+
+import numpy as np
+import pytest
+
+import flexlv
+from flexlv import maps
+from flexlv._checkpoint import Checkpoint
+
+L1 = np.array([0.3, 0.7])
+KR = np.logspace(0, 4, 6)
+KS = np.logspace(2, 4, 3)
+TOTAL = 36
+CHUNK = 5  # -> 8 chunks, the last one of 1 configuration
+N_CHUNKS = 8
+
+
+class Interrupt(Exception):
+    pass
+
+
+def _same(a, b):
+    for name in ("p0cr", "kind_code", "modes", "frequency", "error"):
+        x, y = getattr(a, name), getattr(b, name)
+        assert np.array_equal(x, y, equal_nan=x.dtype.kind == "f"), name
+
+
+@pytest.fixture(scope="module")
+def uninterrupted():
+    return flexlv.stability_map(L1, KR, KS, progress=False)
+
+
+@pytest.fixture
+def counting(monkeypatch):
+    """Counts the chunks actually computed in this process (and their sizes)."""
+    calls = []
+    real = maps.compute_chunk
+
+    def wrapped(l1, kr, ks, n, nm):
+        calls.append(l1.size)
+        return real(l1, kr, ks, n, nm)
+
+    monkeypatch.setattr(maps, "compute_chunk", wrapped)
+    return calls
+
+
+def _interrupt_after(k):
+    def progress(done, total):
+        assert total == TOTAL
+        if done >= k * CHUNK:
+            raise Interrupt(f"stop after {done}")
+
+    return progress
+
+
+@pytest.mark.parametrize("k", [1, 3])
+def test_serial_interrupt_then_resume(tmp_path, uninterrupted, counting, k):
+    ck = tmp_path / "map.ckpt"
+    with pytest.raises(Interrupt):
+        flexlv.stability_map(L1, KR, KS, progress=_interrupt_after(k), checkpoint=ck, chunk_size=CHUNK)
+    assert len(counting) == k
+    assert len(Checkpoint(ck, {"key": maps._map_key(L1, KR, KS, 8, 4)}).records) == k
+    counting.clear()
+    m = flexlv.stability_map(L1, KR, KS, progress=False, checkpoint=ck, chunk_size=CHUNK)
+    assert len(counting) == N_CHUNKS - k  # only the remaining chunks are computed
+    assert sum(counting) == TOTAL - k * CHUNK
+    assert (m.resumed, m.computed) == (k * CHUNK, TOTAL - k * CHUNK)
+    _same(m, uninterrupted)
+    # a third run computes nothing at all
+    counting.clear()
+    m3 = flexlv.stability_map(L1, KR, KS, progress=False, checkpoint=ck, chunk_size=CHUNK)
+    assert counting == [] and m3.computed == 0
+    _same(m3, uninterrupted)
+
+
+class FailingPool(cf.ThreadPoolExecutor):
+    """A one-thread pool whose chunks fail from the (k+1)-th submission on (a worker crash)."""
+
+    def __init__(self, k):
+        super().__init__(max_workers=1)
+        self.k = k
+        self.submitted = 0
+
+    def submit(self, fn, *args, **kwargs):
+        self.submitted += 1
+        if self.submitted > self.k:
+            def boom(*a, **kw):
+                raise Interrupt("worker lost")
+
+            return super().submit(boom, *args, **kwargs)
+        return super().submit(fn, *args, **kwargs)
+
+
+class CountingPool(cf.ThreadPoolExecutor):
+    def __init__(self):
+        super().__init__(max_workers=2)
+        self.submitted = 0
+
+    def submit(self, fn, *args, **kwargs):
+        self.submitted += 1
+        return super().submit(fn, *args, **kwargs)
+
+
+def test_executor_failure_keeps_finished_chunks_and_resumes(tmp_path, uninterrupted):
+    ck = tmp_path / "map.ckpt"
+    with FailingPool(k=4) as ex, pytest.raises(Interrupt, match="worker lost"):
+        flexlv.stability_map(L1, KR, KS, executor=ex, progress=False, checkpoint=ck, chunk_size=CHUNK)
+    with CountingPool() as ex:
+        m = flexlv.stability_map(L1, KR, KS, executor=ex, progress=False, checkpoint=ck, chunk_size=CHUNK)
+        assert ex.submitted == N_CHUNKS - 4
+    assert m.resumed == 4 * CHUNK
+    _same(m, uninterrupted)
+
+
+def test_resume_with_another_chunk_size_computes_only_missing_points(tmp_path, uninterrupted, counting):
+    ck = tmp_path / "map.ckpt"
+    with pytest.raises(Interrupt):
+        flexlv.stability_map(L1, KR, KS, progress=_interrupt_after(2), checkpoint=ck, chunk_size=CHUNK)
+    counting.clear()
+    m = flexlv.stability_map(L1, KR, KS, progress=False, checkpoint=ck, chunk_size=7)
+    assert sum(counting) == TOTAL - 2 * CHUNK
+    _same(m, uninterrupted)
+
+
+def test_torn_record_is_dropped(tmp_path, uninterrupted, counting):
+    ck = tmp_path / "map.ckpt"
+    with pytest.raises(Interrupt):
+        flexlv.stability_map(L1, KR, KS, progress=_interrupt_after(2), checkpoint=ck, chunk_size=CHUNK)
+    good = ck.stat().st_size
+    with open(ck, "ab") as f:  # the process died while writing a third record
+        f.write(b"CHNK" + b"\x07" * 40)
+    counting.clear()
+    m = flexlv.stability_map(L1, KR, KS, progress=False, checkpoint=ck, chunk_size=CHUNK)
+    assert len(counting) == N_CHUNKS - 2
+    _same(m, uninterrupted)
+    assert ck.stat().st_size > good  # the tail was truncated, new records appended after it
+    assert len(Checkpoint(ck, {"key": maps._map_key(L1, KR, KS, 8, 4)}).records) == N_CHUNKS
+
+
+def test_checkpoint_of_other_arguments_is_refused(tmp_path):
+    ck = tmp_path / "map.ckpt"
+    flexlv.stability_map(L1, KR, KS, progress=False, checkpoint=ck)
+    size = ck.stat().st_size
+    with pytest.raises(ValueError, match="checkpoint.*other arguments"):
+        flexlv.stability_map(L1, KR, KS, n_modes=9, progress=False, checkpoint=ck)
+    with pytest.raises(ValueError, match="checkpoint.*other arguments"):
+        flexlv.stability_map(L1, KR[:-1], KS, progress=False, checkpoint=ck)
+    assert ck.stat().st_size == size
+    bad = tmp_path / "junk.ckpt"
+    bad.write_bytes(b"hello")
+    with pytest.raises(ValueError, match="not a flexlv checkpoint"):
+        flexlv.stability_map(L1, KR, KS, progress=False, checkpoint=bad)
+
+
+def test_progress_bar_and_callback(capsys):
+    seen = []
+    flexlv.stability_map(L1, KR[:2], KS, progress=lambda d, t: seen.append((d, t)), chunk_size=4)
+    assert seen == [(4, 12), (8, 12), (12, 12)]
+    flexlv.stability_map(L1, KR[:2], KS, progress=True, chunk_size=4)
+    assert "12/12" in capsys.readouterr().err
+    flexlv.stability_map(L1, KR[:2], KS, progress="auto", chunk_size=4)  # stderr is no terminal
+    assert capsys.readouterr().err == ""
