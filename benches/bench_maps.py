@@ -30,12 +30,13 @@ l1 = np.array([0.2, 0.4, 0.6, 0.8])
 spec = json.loads(sys.argv[1])
 kr = np.logspace(0, 4, spec["nkr"]); ks = np.logspace(2, 4, spec["nks"])
 flexlv.stability_map(l1, kr[:2], ks[:2], n_modes=spec["n"], progress=False)  # warm-up
-times = []
+times, cpu = [], []
 for _ in range(spec["repeat"]):
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     m = flexlv.stability_map(l1, kr, ks, n_modes=spec["n"], progress=False)
     times.append(time.perf_counter() - t)
-out = {"times": times, "configs": int(m.p0cr.size)}
+    cpu.append(time.process_time() - c)
+out = {"times": times, "cpu": cpu, "configs": int(m.p0cr.size)}
 if spec.get("loop"):
     L, R, S = (g.ravel() for g in np.meshgrid(l1, kr, ks, indexing="ij"))
     idx = np.linspace(0, L.size - 1, spec["loop"]).astype(int)
@@ -70,23 +71,28 @@ def main() -> None:
         r = run({"n": 8, "nkr": nkr, "nks": nks, "repeat": a.repeat, "loop": 200 if th == 1 else 0}, th)
         res[th] = r
         med = statistics.median(r["times"])
-        print(f"RAYON_NUM_THREADS={th}: {med:7.3f} s  ({r['configs']} configs, "
-              f"{1e3 * med / r['configs']:.3f} ms/config; runs {', '.join(f'{t:.2f}' for t in r['times'])})")
+        cpu = statistics.median(r["cpu"])
+        print(f"RAYON_NUM_THREADS={th}: {med:7.3f} s wall  ({r['configs']} configs, "
+              f"{1e3 * med / r['configs']:.3f} ms/config; runs {', '.join(f'{t:.2f}' for t in r['times'])}); "
+              f"CPU {cpu:.2f} s = {1e3 * cpu / r['configs']:.3f} ms/config")
     t1, t2 = (statistics.median(res[t]["times"]) for t in (1, 2))
     loop = res[1]["loop_per_config"] * res[1]["configs"]
     print(f"speed-up 1 -> 2 threads: {t1 / t2:.2f}x")
     print(f"baseline (Python loop of single critical_force calls, 200 sampled, scaled): {loop:.3f} s "
           f"-> stability_map on 2 threads is {loop / t2:.2f}x faster, on 1 thread {loop / t1:.2f}x")
-    print(f"target: paper grid < 5 s on 2 cores -> {'met' if t2 < 5 else 'NOT met'} ({t2:.2f} s)")
+    cpu2 = statistics.median(res[2]["cpu"])
+    print(f"target: paper grid < 5 s on 2 cores -> {'met' if t2 < 5 else 'NOT met'} ({t2:.2f} s wall); "
+          f"CPU time {cpu2:.2f} s, i.e. {cpu2 / 2:.2f} s on 2 free cores")
 
     print(f"\n== cost growth in N (grid 4 x 11 x 6 = 264 configs, 2 threads, median of {a.repeat})")
     base = None
     for n in (8, 16, 32):
         r = run({"n": n, "nkr": 11, "nks": 6, "repeat": a.repeat}, 2)
         per = statistics.median(r["times"]) / r["configs"]
-        base = base or per
-        print(f"N = {n:2d}: {1e3 * per:8.3f} ms/config  x{per / base:5.2f} vs N = 8  "
-              f"(paper grid would take {per * 3444:6.2f} s)")
+        cpu = statistics.median(r["cpu"]) / r["configs"]
+        base = base or (per, cpu)
+        print(f"N = {n:2d}: {1e3 * per:8.3f} ms/config wall x{per / base[0]:5.2f}, CPU {1e3 * cpu:8.3f} ms/config "
+              f"x{cpu / base[1]:5.2f} vs N = 8  (paper grid: {per * 3444:6.1f} s wall)")
 
 
 if __name__ == "__main__":

@@ -188,3 +188,33 @@ def test_sequential_chunk_equals_parallel_chunk():
     b = maps.compute_chunk_sequential(l1, kr, ks, 8, 4)
     for k in a:
         assert a[k].dtype == b[k].dtype and np.array_equal(a[k], b[k]), k
+
+
+def test_figures_stability_on_a_small_grid(tmp_path, monkeypatch):
+    """The paper-figure job writes Figs. 4-10 and a summary consistent with direct calls."""
+    from flexlv import maps_figures
+
+    import matplotlib.pyplot as plt
+
+    monkeypatch.setattr(maps_figures, "PAPER_KR", np.logspace(0, 4, 5))
+    monkeypatch.setattr(maps_figures, "PAPER_KS", np.logspace(2, 4, 5))
+    real_save = maps_figures._save
+    written = []
+
+    def save(fig, path):  # render only the first figure (rendering is slow; the CLI test renders too)
+        written.append(path.name)
+        if len(written) == 1:
+            return real_save(fig, path)
+        plt.close(fig)
+        return path.name
+
+    monkeypatch.setattr(maps_figures, "_save", save)
+    s = maps_figures.figures_stability(tmp_path, progress=False, n_high=10, dpi=30)
+    assert s["figures"] == written and (tmp_path / written[0]).stat().st_size > 1000
+    assert {f"fig{k}" for k in range(4, 11)} <= {n.split("_")[0] for n in s["figures"]}
+    ref = flexlv.stability_map(maps_figures.PAPER_L1, np.logspace(0, 4, 5), np.logspace(2, 4, 5), progress=False)
+    assert s["counts_per_l1"] == {f"{l:g}": ref.counts(i) for i, l in enumerate(ref.l1)}
+    case = next(c for c in s["cases"] if c["case"] == "Fig. 6")
+    direct = flexlv.JointedBeam(0.8, 200.0, 600.0).critical_force()
+    assert case["p0cr"] == direct.p0 and tuple(case["modes"]) == direct.modes
+    assert case["p0cr_N10"] == flexlv.JointedBeam(0.8, 200.0, 600.0).critical_force(n_modes=10).p0

@@ -83,7 +83,7 @@ def test_parse_axis():
 def test_cli_map_writes_data_and_one_figure_per_l1(tmp_path):
     out = tmp_path / "map"
     rc = cli.main(["map", "--l1", "0.2,0.8", "--kr", "1:1e4:4", "--ks", "1e2,1e4", "--converge", "10",
-                   "--out", str(out), "--quiet"])
+                   "--dpi", "30", "--out", str(out), "--quiet"])
     assert rc == 0
     m = flexlv.StabilityMap.load(out / "stability_map_N8.npz")
     assert m.shape == (2, 4, 2) and m.n_modes == 8

@@ -136,8 +136,10 @@ def convergence_figure(conv, rtol: float, l1_index: int | None):
     idx = list(range(m.l1.size)) if l1_index is None else [l1_index]
     fig, axs = _panels(len(idx))
     d = 100 * conv.relative_difference
-    lim = float(np.nanmax(np.abs(d))) if np.isfinite(d).any() else 1.0
-    lim = max(lim, 100 * rtol * 1.01)
+    # colour scale: the bulk of the differences (type changes can reach 100 % and more)
+    ad = np.abs(d[np.isfinite(d)])
+    lim = float(np.percentile(ad, 98)) if ad.size else 1.0
+    lim = max(lim, 3 * 100 * rtol)
     norm = mcolors.TwoSlopeNorm(vcenter=0.0, vmin=-lim, vmax=lim)
     nlo, nhi = m.n_modes, conv.high.n_modes
     jr, js = np.argsort(m.kr), np.argsort(m.ks)
@@ -147,13 +149,13 @@ def convergence_figure(conv, rtol: float, l1_index: int | None):
     for ax, i in zip(axs, idx):
         di = d[i][np.ix_(jr, js)].T
         mesh = ax.pcolormesh(_edges(kr), _edges(ks), di, cmap="RdBu_r", norm=norm, shading="flat")
-        fig.colorbar(mesh, ax=ax, label=rf"$P_{{0cr}}(N{{=}}{nlo})/P_{{0cr}}(N{{=}}{nhi}) - 1$  [%]")
+        fig.colorbar(mesh, ax=ax, extend="both", label=rf"$P_{{0cr}}(N{{=}}{nlo})/P_{{0cr}}(N{{=}}{nhi}) - 1$  [%]")
         if kr.size >= 2 and ks.size >= 2 and np.isfinite(di).all():
             ax.contour(kr, ks, np.abs(di), levels=[100 * rtol], colors="k", linewidths=1.0)
         yy, xx = np.nonzero(changed[i][np.ix_(jr, js)].T)
         if yy.size:
-            ax.plot(kr[xx], ks[yy], "kx", ms=4, label="instability type changes")
-            ax.legend(fontsize="x-small", loc="lower left")
+            ax.plot(kr[xx], ks[yy], "kx", ms=6, mew=1.5, label="instability type changes")
+            ax.legend(fontsize="x-small", loc="upper right", framealpha=0.7)
         ax.set_title(
             rf"$\bar L_1$ = {m.l1[i]:g}: {100 * nc[i].mean():.0f}% off by > {100 * rtol:g}% "
             rf"(line: $\pm${100 * rtol:g}%)",

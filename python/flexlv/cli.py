@@ -85,7 +85,7 @@ def _cmd_map(args: argparse.Namespace) -> int:
         for i, l in enumerate(m.l1):
             fig = m.plot(l1_index=i, style=args.style)
             path = out / f"p0cr_l1_{l:g}_N{m.n_modes}.png"
-            fig.savefig(path, dpi=120)
+            fig.savefig(path, dpi=args.dpi)
             plt.close(fig)
             if not args.quiet:
                 print(f"wrote {path}")
@@ -93,7 +93,7 @@ def _cmd_map(args: argparse.Namespace) -> int:
             conv = MapConvergence(low=m, high=maps[1])
             fig = conv.plot(rtol=args.rtol)
             path = out / f"convergence_N{m.n_modes}_vs_N{maps[1].n_modes}.png"
-            fig.savefig(path, dpi=120)
+            fig.savefig(path, dpi=args.dpi)
             plt.close(fig)
             if not args.quiet:
                 print(f"wrote {path}")
@@ -130,6 +130,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="also compute the map at N modes and plot where --n-modes is not converged")
     p.add_argument("--rtol", type=float, default=0.01, help="convergence threshold (default: 0.01)")
     p.add_argument("--style", choices=("heatmap", "surface"), default="heatmap")
+    p.add_argument("--dpi", type=int, default=120, help="figure resolution (default: 120)")
     p.add_argument("--chunk-size", type=int, default=None, help="configurations per chunk")
     p.add_argument("--scheduler", default=None, metavar="ADDRESS",
                    help="run the chunks on a Dask distributed cluster (scheduler address)")

@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from flexlv.maps import MapConvergence, frequency_sweep, stability_map
+from flexlv._validate import as_int
 from flexlv.structure import JointedBeam
 
 __all__ = ["figures_stability", "PAPER_L1", "PAPER_KR", "PAPER_KS", "PAPER_CASES"]
@@ -91,10 +92,13 @@ def _frequency_figures(out: Path, n_modes: int) -> list:
     return files
 
 
+_DPI = {"dpi": 110}
+
+
 def _save(fig, path: Path) -> str:
     import matplotlib.pyplot as plt
 
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=_DPI["dpi"])
     plt.close(fig)
     return path.name
 
@@ -113,7 +117,7 @@ def _case_table(n_modes: int, n_high: int) -> list:
     return rows
 
 
-def figures_stability(out_dir, progress: bool = True, n_modes: int = 8, n_high: int = 16) -> dict:
+def figures_stability(out_dir, progress: bool = True, n_modes: int = 8, n_high: int = 16, dpi: int = 110) -> dict:
     """Write Figs. 4-10 (PNG) and a convergence figure into ``out_dir``; return a summary dict.
 
     Parameters
@@ -124,6 +128,8 @@ def figures_stability(out_dir, progress: bool = True, n_modes: int = 8, n_high: 
         Progress bar for the map and a line per file written.
     n_modes, n_high : int, optional
         The paper's N, and the higher N of the convergence figure (coarser grid 4 x 11 x 6).
+    dpi : int, optional
+        Resolution of the PNG files.
 
     Returns
     -------
@@ -137,6 +143,7 @@ def figures_stability(out_dir, progress: bool = True, n_modes: int = 8, n_high: 
 
     matplotlib.use("Agg")
     t0 = time.perf_counter()
+    _DPI["dpi"] = as_int("dpi", dpi, 10, 1000)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     files = _frequency_figures(out, n_modes)
