@@ -19,6 +19,7 @@ from flexlv.structure import (
     RitzModel,
     critical_force_points,
 )
+from flexlv.maps import MapConvergence, StabilityMap, frequency_sweep, stability_map
 
 __all__ = ["ConvergenceError", "DivergenceError", "__version__"]
 __all__ += ["JointedBeam", "Modes", "RitzModel", "CriticalForce", "FrequencySweep", "Convergence"]
@@ -38,3 +39,5 @@ from flexlv.paradox import DampingParadox, destabilisation_paradox
 from flexlv.response_figures import figures_time_response
 
 __all__ += ["DampingParadox", "destabilisation_paradox", "figures_time_response"]
+
+__all__ += ["StabilityMap", "MapConvergence", "stability_map", "frequency_sweep"]
