@@ -183,10 +183,12 @@ def measured_growth_rate(time: np.ndarray, q: np.ndarray, qdot_bar: np.ndarray, 
     if time.size < 16:
         return None
     half = time.size // 2
-    r = np.sqrt(np.sum((q[half:] * omega) ** 2 + qdot_bar[half:] ** 2, axis=1))
+    step = max(1, (time.size - half) // 20_000)  # a long record: fit on <= ~20k samples
+    sl = slice(half, None, step)
+    r = np.sqrt(np.sum((q[sl] * omega) ** 2 + qdot_bar[sl] ** 2, axis=1))
     if not np.all(r > 0) or not np.all(np.isfinite(r)):
         return None
-    slope = np.polyfit(time[half:] - time[half], np.log(r), 1)[0]
+    slope = np.polyfit(time[sl] - time[half], np.log(r), 1)[0]
     return float(slope)
 
 
