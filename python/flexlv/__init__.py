@@ -9,6 +9,7 @@ The numeric work runs in a Rust core (``flexlv._core``); this package is the pub
 """
 
 from flexlv._core import ConvergenceError, DivergenceError, __version__
+from flexlv.fem import FiniteElementBeam, FiniteElementCritical
 from flexlv.structure import (
     Convergence,
     CriticalForce,
@@ -20,19 +21,23 @@ from flexlv.structure import (
 )
 from flexlv.maps import MapConvergence, StabilityMap, frequency_sweep, stability_map
 
-__all__ = [
-    "ConvergenceError",
-    "DivergenceError",
-    "__version__",
-    "JointedBeam",
-    "Modes",
-    "RitzModel",
-    "CriticalForce",
-    "FrequencySweep",
-    "Convergence",
-    "critical_force_points",
-    "StabilityMap",
-    "MapConvergence",
-    "stability_map",
-    "frequency_sweep",
-]
+__all__ = ["ConvergenceError", "DivergenceError", "__version__"]
+__all__ += ["JointedBeam", "Modes", "RitzModel", "CriticalForce", "FrequencySweep", "Convergence"]
+__all__ += ["critical_force_points"]
+
+from flexlv.notch import AdaptiveNotch, NotchFilter, NotchTrackingResult, notch_coefficients
+
+__all__ += ["AdaptiveNotch", "NotchFilter", "NotchTrackingResult", "notch_coefficients"]
+__all__ += ["FiniteElementBeam", "FiniteElementCritical"]
+
+from flexlv.response import TimeResponse
+from flexlv.vehicle import Vehicle
+
+__all__ += ["Vehicle", "TimeResponse"]
+
+from flexlv.paradox import DampingParadox, destabilisation_paradox
+from flexlv.response_figures import figures_time_response
+
+__all__ += ["DampingParadox", "destabilisation_paradox", "figures_time_response"]
+
+__all__ += ["StabilityMap", "MapConvergence", "stability_map", "frequency_sweep"]

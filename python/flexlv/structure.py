@@ -215,6 +215,16 @@ class Convergence:
     n_modes: np.ndarray
     p0: np.ndarray
     results: list
+    rtol: float = 1e-4
+
+    @property
+    def tolerance_met(self) -> bool:
+        """Whether the last two values agree to ``rtol`` (same kind): if not, the largest N
+        tried was not enough and :attr:`converged` is only the best estimate available."""
+        if len(self.results) < 2:
+            return False
+        a, b = self.results[-2], self.results[-1]
+        return bool(abs(a.p0 - b.p0) <= self.rtol * b.p0 and a.kind == b.kind)
 
     @property
     def converged(self) -> CriticalForce:
@@ -250,7 +260,8 @@ class Convergence:
 
     def __repr__(self) -> str:
         rows = ", ".join(f"N={n}: {p:.6g}" for n, p in zip(self.n_modes, self.p0))
-        return f"Convergence({rows})"
+        flag = "" if self.tolerance_met else f", rtol={self.rtol:g} NOT met"
+        return f"Convergence({rows}{flag})"
 
 
 def _damping_vector(damping, n: int) -> list | None:
@@ -378,15 +389,15 @@ class JointedBeam:
     l1 : float
         Joint position from the nose, ``0 < l1 < 1``.
     kr : float
-        Rotational joint stiffness ``kr L / EI``, ``0 < kr <= 1e12``.
+        Rotational joint stiffness ``kr L / EI``, ``1e-6 <= kr <= 1e12``.
     ks : float
-        Shear joint stiffness ``ks L^3 / EI``, ``0 < ks <= 1e12``.
+        Shear joint stiffness ``ks L^3 / EI``, ``1e-6 <= ks <= 1e12``.
     """
 
     def __init__(self, l1: float, kr: float, ks: float):
         l1 = as_finite_float("l1", l1, 0.0, 1.0, "0 < l1 < 1", open_lo=True, open_hi=True)
-        kr = as_finite_float("kr", kr, 0.0, 1e12, "0 < kr <= 1e12", open_lo=True)
-        ks = as_finite_float("ks", ks, 0.0, 1e12, "0 < ks <= 1e12", open_lo=True)
+        kr = as_finite_float("kr", kr, 1e-6, 1e12, "1e-6 <= kr <= 1e12")
+        ks = as_finite_float("ks", ks, 1e-6, 1e12, "1e-6 <= ks <= 1e12")
         self._core = _core.JointedBeam(l1, kr, ks)
 
     @property
@@ -459,7 +470,9 @@ class JointedBeam:
                 as_int("n_max", n_max, 1, 100),
             )
         ]
-        return Convergence(np.array([r.n_modes for r in res]), np.array([r.p0 for r in res]), res)
+        return Convergence(
+            np.array([r.n_modes for r in res]), np.array([r.p0 for r in res]), res, rtol=float(rtol)
+        )
 
     def __repr__(self) -> str:
         return f"JointedBeam(l1={self.l1:g}, kr={self.kr:g}, ks={self.ks:g})"
@@ -480,8 +493,8 @@ def critical_force_points(l1, kr, ks, n_modes: int = 8, n_monitor: int = 4) -> d
         -1 none), ``mode_a``, ``mode_b`` (1-based), ``frequency``, ``error`` (list of messages).
     """
     a = as_finite_array("l1", l1, ndim=1, lo=0.0, hi=1.0, allowed="0 < l1 < 1")
-    b = as_finite_array("kr", kr, ndim=1, lo=0.0, hi=1e12, allowed="0 < kr <= 1e12")
-    c = as_finite_array("ks", ks, ndim=1, lo=0.0, hi=1e12, allowed="0 < ks <= 1e12")
+    b = as_finite_array("kr", kr, ndim=1, lo=1e-6, hi=1e12, allowed="1e-6 <= kr <= 1e12")
+    c = as_finite_array("ks", ks, ndim=1, lo=1e-6, hi=1e12, allowed="1e-6 <= ks <= 1e12")
     p, k, ma, mb, w, err = _core.critical_force_many(
         a, b, c, as_int("n_modes", n_modes, 1, 100), as_int("n_monitor", n_monitor, 1, 100)
     )

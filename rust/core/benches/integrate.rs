@@ -1,7 +1,147 @@
-//! criterion benches of the `integrate` stage (placeholder until its issue lands).
-use criterion::{criterion_group, criterion_main, Criterion};
+//! criterion benches of the `integrate` stage: one step of Newmark-β and RK4 at N = 8 and N = 32
+//! (a beam-like non-symmetric K, undamped and with modal damping). Throughput is in steps/s.
+//!
+//! Group `integrate_step` measures wall time; `integrate_step_cpu` measures the same N = 8 work in
+//! thread CPU time (`CLOCK_THREAD_CPUTIME_ID`), which a machine shared with other jobs inflates
+//! far less.
+use criterion::measurement::{Measurement, ValueFormatter, WallTime};
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use flexlv_core::integrate::{ModalSystem, Newmark, NewmarkParams, Rk4, Stepper};
+use std::hint::black_box;
 
-fn placeholder(_c: &mut Criterion) {}
+/// Thread CPU time in ns.
+struct ThreadCpuTime {
+    wall: WallTime,
+}
 
-criterion_group!(benches, placeholder);
-criterion_main!(benches);
+fn thread_cpu_ns() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `ts` is a valid out-pointer; the clock id is a constant supported on Linux.
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    ts.tv_sec as f64 * 1e9 + ts.tv_nsec as f64
+}
+
+impl Measurement for ThreadCpuTime {
+    type Intermediate = f64;
+    type Value = f64;
+    fn start(&self) -> f64 {
+        thread_cpu_ns()
+    }
+    fn end(&self, i: f64) -> f64 {
+        thread_cpu_ns() - i
+    }
+    fn add(&self, a: &f64, b: &f64) -> f64 {
+        a + b
+    }
+    fn zero(&self) -> f64 {
+        0.0
+    }
+    fn to_f64(&self, v: &f64) -> f64 {
+        *v
+    }
+    fn formatter(&self) -> &dyn ValueFormatter {
+        self.wall.formatter()
+    }
+}
+
+fn system(n: usize, damped: bool) -> ModalSystem {
+    let k: Vec<f64> = (0..n * n)
+        .map(|p| {
+            let (i, j) = (p / n, p % n);
+            let w = 22.4 * (1.0 + i as f64).powi(2);
+            if i == j {
+                w * w
+            } else {
+                50.0 * (i as f64 - j as f64)
+            }
+        })
+        .collect();
+    let b: Vec<f64> = (0..n)
+        .map(|i| if i % 2 == 0 { 2.0 } else { -2.0 })
+        .collect();
+    let sys = ModalSystem::new(n, &k, None, &b).unwrap();
+    if damped {
+        let omega: Vec<f64> = (0..n).map(|i| 22.4 * (1.0 + i as f64).powi(2)).collect();
+        sys.with_modal_damping(&vec![0.01; n], &omega).unwrap()
+    } else {
+        sys
+    }
+}
+
+const STEPS: u64 = 1000;
+
+fn bench_steps(c: &mut Criterion) {
+    let mut g = c.benchmark_group("integrate_step");
+    g.throughput(Throughput::Elements(STEPS));
+    for n in [8usize, 32] {
+        for damped in [false, true] {
+            let sys = system(n, damped);
+            let label = format!("n{n}{}", if damped { "_damped" } else { "" });
+            let mut nm = Newmark::new(&sys, 1e-4, NewmarkParams::default()).unwrap();
+            nm.set_state(0.0, &vec![1e-3; n], &vec![0.0; n], 0.0)
+                .unwrap();
+            g.bench_function(BenchmarkId::new("newmark", &label), |bch| {
+                bch.iter(|| {
+                    for j in 0..STEPS {
+                        let f = (j as f64 * 1e-3).sin();
+                        nm.step(black_box(f), black_box(f)).unwrap();
+                    }
+                    black_box(nm.q()[0])
+                })
+            });
+            let mut rk = Rk4::new(&sys, 1e-5).unwrap();
+            rk.set_state(0.0, &vec![1e-3; n], &vec![0.0; n], 0.0)
+                .unwrap();
+            g.bench_function(BenchmarkId::new("rk4", &label), |bch| {
+                bch.iter(|| {
+                    for j in 0..STEPS {
+                        let f = (j as f64 * 1e-3).sin();
+                        rk.step(black_box(f), black_box(f)).unwrap();
+                    }
+                    black_box(rk.q()[0])
+                })
+            });
+        }
+    }
+    g.finish();
+}
+
+fn bench_steps_cpu(c: &mut Criterion<ThreadCpuTime>) {
+    let mut g = c.benchmark_group("integrate_step_cpu");
+    g.throughput(Throughput::Elements(STEPS));
+    let sys = system(8, false);
+    let mut nm = Newmark::new(&sys, 1e-4, NewmarkParams::default()).unwrap();
+    nm.set_state(0.0, &[1e-3; 8], &[0.0; 8], 0.0).unwrap();
+    g.bench_function("newmark/n8", |bch| {
+        bch.iter(|| {
+            for j in 0..STEPS {
+                let f = (j as f64 * 1e-3).sin();
+                nm.step(black_box(f), black_box(f)).unwrap();
+            }
+            black_box(nm.q()[0])
+        })
+    });
+    let mut rk = Rk4::new(&sys, 1e-5).unwrap();
+    rk.set_state(0.0, &[1e-3; 8], &[0.0; 8], 0.0).unwrap();
+    g.bench_function("rk4/n8", |bch| {
+        bch.iter(|| {
+            for j in 0..STEPS {
+                let f = (j as f64 * 1e-3).sin();
+                rk.step(black_box(f), black_box(f)).unwrap();
+            }
+            black_box(rk.q()[0])
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench_steps);
+criterion_group! {
+    name = benches_cpu;
+    config = Criterion::default().with_measurement(ThreadCpuTime { wall: WallTime });
+    targets = bench_steps_cpu
+}
+criterion_main!(benches, benches_cpu);
