@@ -14,7 +14,7 @@
 //! loop changes the force between steps) or over a whole uniform grid with [`Stepper::run`]:
 //!
 //! * [`Newmark`]: Newmark-β, by default the average-acceleration rule (γ = ½, β = ¼), which is
-//!   unconditionally stable and conserves the energy ½q̇ᵀq̇ + ½qᵀKq of an undamped system with
+//!   unconditionally stable and conserves the energy ½q̇ᵀq̇ + ½qᵀKq of an unforced, undamped system with
 //!   symmetric `K`. The effective matrix K + γ/(β dt)·C + 1/(β dt²)·I is LU-factored once.
 //! * [`Rk4`]: the classical fixed-step fourth-order Runge–Kutta rule (MATLAB `ode4`) on the
 //!   first-order form ż = [q̇; b F − K q − C q̇].
