@@ -92,7 +92,7 @@ def test_single_thread_core_agrees(reference, tmp_path):
 def test_dask_local_cluster_agrees(reference):
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0"
     ) as cluster, distributed.Client(cluster, timeout="60s") as client:
         m = flexlv.stability_map(L1, KR, KS, executor=client.get_executor(), progress=False, chunk_size=8)
         assert len(client.scheduler_info()["workers"]) == 2
