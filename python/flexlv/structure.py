@@ -481,6 +481,10 @@ class JointedBeam:
 def critical_force_points(l1, kr, ks, n_modes: int = 8, n_monitor: int = 4) -> dict:
     """P0cr of many configurations at once (parallel in the Rust core, GIL released).
 
+    The parallelism is rayon's global thread pool: it does not survive ``fork()``, so in a child
+    forked after the parent has called this function, use a spawn/forkserver process pool (or
+    :func:`flexlv.stability_map`, which falls back to single calls in forked children).
+
     Parameters
     ----------
     l1, kr, ks : array_like
