@@ -1,0 +1,115 @@
+//! Configuration of the pitch loop.
+
+use super::notch_wip::AdaptiveNotchConfig;
+use crate::error::{check_open, CoreError, CoreResult};
+use crate::pitch::{Actuator, Biquad, Controller, RigidPitch};
+
+/// Which notch sits in the feedback path (both channels, θT and θ̇T, after the roll-off filter).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum NotchMode {
+    /// No notch.
+    Off,
+    /// A fixed notch at `f0` Hz, −3 dB width `bandwidth` Hz.
+    Fixed {
+        /// centre [Hz]
+        f0: f64,
+        /// −3 dB width [Hz]
+        bandwidth: f64,
+    },
+    /// The adaptive notch: FRLS on the sensed pitch minus the rigid model's prediction (§3.3)
+    /// retunes the notch every sample.
+    Adaptive(AdaptiveNotchConfig),
+}
+
+/// The whole loop except the elastic model (SI units).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoopConfig {
+    /// control (sample) rate [Hz]
+    pub fs: f64,
+    /// rigid pitch dynamics (Eq. 18)
+    pub rigid: RigidPitch,
+    /// actuator
+    pub actuator: Actuator,
+    /// controller gains
+    pub controller: Controller,
+    /// control force per radian, F0 = k·δp [N/rad] (drives the elastic model at the tail)
+    pub force_per_rad: f64,
+    /// roll-off (structural low-pass) filter on both channels, `None` for none
+    pub rolloff: Option<Biquad>,
+    /// notch in the feedback path
+    pub notch: NotchMode,
+    /// computational delay in samples (0: δcmd(n) acts from t_n; 1: from t_(n+1))
+    pub delay_samples: usize,
+    /// |θb| above this [rad] (or any non-finite state) stops the run and reports divergence
+    pub divergence_bound: f64,
+    /// sub-steps per sample used while the actuator is rate limited (≥ 1)
+    pub rate_substeps: usize,
+}
+
+impl LoopConfig {
+    /// Checks every parameter (the blocks validate themselves on construction).
+    pub fn validate(&self) -> CoreResult<()> {
+        check_open("fs", self.fs, 0.0, 1e7, "0 < fs < 1e7 Hz")?;
+        check_open(
+            "force_per_rad",
+            self.force_per_rad,
+            -f64::MIN_POSITIVE,
+            f64::INFINITY,
+            "0 <= force_per_rad < inf",
+        )?;
+        if self.delay_samples > 1 {
+            return Err(CoreError::InvalidParameter {
+                name: "delay_samples",
+                allowed: "0 or 1",
+                value: self.delay_samples as f64,
+            });
+        }
+        check_open(
+            "divergence_bound",
+            self.divergence_bound,
+            0.0,
+            f64::INFINITY,
+            "0 < divergence_bound < inf",
+        )?;
+        if self.rate_substeps == 0 || self.rate_substeps > 1000 {
+            return Err(CoreError::InvalidParameter {
+                name: "rate_substeps",
+                allowed: "1 <= rate_substeps <= 1000",
+                value: self.rate_substeps as f64,
+            });
+        }
+        // re-validate the blocks (their fields are public)
+        RigidPitch::new(self.rigid.a, self.rigid.b)?;
+        Actuator::new(
+            self.actuator.tau,
+            self.actuator.rate_limit,
+            self.actuator.deflection_limit,
+        )?;
+        Controller::new(self.controller.kp, self.controller.kd, self.controller.ki)?;
+        if let Some(f) = &self.rolloff {
+            if f.b.iter().chain(f.a.iter()).any(|v| !v.is_finite()) {
+                return Err(CoreError::InvalidInput {
+                    name: "rolloff",
+                    reason: "filter coefficients must be finite",
+                });
+            }
+        }
+        match self.notch {
+            NotchMode::Off => {}
+            NotchMode::Fixed { f0, bandwidth } => {
+                super::notch_wip::NotchCoefficients::new(f0, bandwidth, self.fs)?;
+            }
+            NotchMode::Adaptive(cfg) => {
+                if (cfg.fs - self.fs).abs() > 1e-9 * self.fs {
+                    return Err(CoreError::InvalidParameter {
+                        name: "notch fs",
+                        allowed: "the adaptive notch must run at the control rate fs",
+                        value: cfg.fs,
+                    });
+                }
+                super::notch_wip::AdaptiveNotch::new(cfg)?;
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,31 @@
+//! The pitch loop of the flexible vehicle (paper §3, §4.3; DESIGN.md §3), simulated at a fixed
+//! control rate and analysed as a sampled linear system.
+//!
+//! ```text
+//! θref ─►(−)─► PID ─► clamp ─► [delay] ─► actuator (τ, rate, deflection limits) ─► δp
+//!          ▲                                                                          │
+//!          │                                        ┌─ rigid pitch (Eq. 18) ─► θ ─────┤
+//!       notch ◄─ roll-off ◄─ IMU: θT = θ − θb, θ̇T ◄──┤                                 │
+//!          ▲                   (Eq. 16–17)          └─ elastic modes, F0 = k·δp ─► θb ◄┘
+//!          │
+//!     FRLS (α) ◄── θT − θ̂ (onboard rigid model driven by the same command, §3.3)
+//! ```
+//! * [`ElasticModel`] — the modal matrices (K(P0), C, force and sensor vectors) in SI units; the
+//!   loop does not care how they were computed.
+//! * [`ClosedLoop`] — the loop stepped one control sample at a time (exact zero-order-hold
+//!   discretisation of the continuous plant between samples, see [`plant`]); [`simulate`] runs it.
+//! * [`analyse`] — the discrete closed-loop matrix with sampling, actuator, filters and notch, and
+//!   its eigenvalues as growth rates and frequencies.
+
+mod config;
+mod elastic;
+mod linear;
+mod notch_wip;
+pub mod plant;
+mod sim;
+
+pub use config::{LoopConfig, NotchMode};
+pub use elastic::ElasticModel;
+pub use linear::{analyse, LinearAnalysis};
+pub use notch_wip::AdaptiveNotchConfig;
+pub use sim::{run, simulate, ClosedLoop, LoopResponse, Sample};

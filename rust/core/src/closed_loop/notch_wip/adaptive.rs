@@ -1,0 +1,366 @@
+//! The adaptive notch: FRLS estimate of the centre α with a forgetting factor (Eq. 20–22).
+
+use core::f64::consts::PI;
+
+use super::fixed::{alpha_from_frequency, beta_from_bandwidth, NotchCoefficients, NotchState};
+use super::fixed::{INPUT_LIMIT, STATE_LIMIT};
+use crate::error::{check_open, CoreError, CoreResult};
+
+/// Configuration of an [`AdaptiveNotch`]. Build with [`AdaptiveNotchConfig::new`] and override
+/// fields with struct-update syntax:
+/// `AdaptiveNotchConfig { forgetting: 0.999, ..AdaptiveNotchConfig::new(fs, f0, bw) }`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AdaptiveNotchConfig {
+    /// Sample rate in Hz (> 0).
+    pub fs: f64,
+    /// Initial notch frequency in Hz (0 < f0 < fs/2, f_min ≤ f0 ≤ f_max).
+    pub f0: f64,
+    /// −3 dB width of the notch in Hz (0 < bandwidth < fs/2); fixed, not estimated.
+    pub bandwidth: f64,
+    /// RLS forgetting factor λ, 0 < λ < 1 (memory ≈ 1/(1−λ) samples). Default 0.998.
+    pub forgetting: f64,
+    /// Initial covariance P(0) of the α estimate (> 0, dimensionless: the regression is
+    /// normalised by the input level). Default 1 (the first steps are nearly full Gauss–Newton).
+    pub p0: f64,
+    /// Upper bound of the covariance (≥ p0), against covariance wind-up. Default 1. In steady
+    /// tracking P ≈ (1−λ)/E[ψ̃²] ≪ 1, so the bound only acts when the normalised regressor starves.
+    pub p_max: f64,
+    /// Lower end of the tracking band in Hz (0 ≤ f_min ≤ f0). Default 0. α is clamped to the band.
+    pub f_min: f64,
+    /// Upper end of the tracking band in Hz (f0 ≤ f_max ≤ fs/2). Default fs/2.
+    pub f_max: f64,
+    /// Dead zone, in input units: the estimator updates only while the input level m̂ (the
+    /// exponentially weighted mean |x|, memory 1/(1−λ)) exceeds `hold_level`; below it α and P are
+    /// frozen and the notch keeps filtering with the held α. Default 0 (update whenever the
+    /// input is not identically zero). Set it a few times above the sensor-noise level |x| when
+    /// the notch is in a loop that can starve its own input (see [`AdaptiveNotch`]).
+    pub hold_level: f64,
+}
+
+impl AdaptiveNotchConfig {
+    /// The defaults: λ = 0.998, p0 = p_max = 1, band [0, fs/2], no dead zone.
+    pub fn new(fs: f64, f0: f64, bandwidth: f64) -> Self {
+        Self {
+            fs,
+            f0,
+            bandwidth,
+            forgetting: 0.998,
+            p0: 1.0,
+            p_max: 1.0,
+            f_min: 0.0,
+            f_max: 0.5 * fs,
+            hold_level: 0.0,
+        }
+    }
+
+    fn validate(&self) -> CoreResult<()> {
+        check_open("fs", self.fs, 0.0, f64::INFINITY, "0 < fs < inf")?;
+        let nyquist = 0.5 * self.fs;
+        check_open("f0", self.f0, 0.0, nyquist, "0 < f0 < fs/2")?;
+        check_open(
+            "bandwidth",
+            self.bandwidth,
+            0.0,
+            nyquist,
+            "0 < bandwidth < fs/2",
+        )?;
+        check_open(
+            "forgetting",
+            self.forgetting,
+            0.0,
+            1.0,
+            "0 < forgetting < 1",
+        )?;
+        check_open("p0", self.p0, 0.0, f64::INFINITY, "0 < p0 < inf")?;
+        if !(self.p_max >= self.p0 && self.p_max.is_finite()) {
+            return Err(CoreError::InvalidParameter {
+                name: "p_max",
+                allowed: "p0 <= p_max < inf",
+                value: self.p_max,
+            });
+        }
+        if !(self.f_min >= 0.0 && self.f_min <= self.f0) {
+            return Err(CoreError::InvalidParameter {
+                name: "f_min",
+                allowed: "0 <= f_min <= f0",
+                value: self.f_min,
+            });
+        }
+        if !(self.f_max >= self.f0 && self.f_max <= nyquist) {
+            return Err(CoreError::InvalidParameter {
+                name: "f_max",
+                allowed: "f0 <= f_max <= fs/2",
+                value: self.f_max,
+            });
+        }
+        if !(self.hold_level >= 0.0 && self.hold_level.is_finite()) {
+            return Err(CoreError::InvalidParameter {
+                name: "hold_level",
+                allowed: "0 <= hold_level < inf",
+                value: self.hold_level,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Lattice notch whose centre α is tracked by filtered RLS (paper Eq. 20–22, DESIGN.md §3).
+///
+/// Per accepted sample n, with the unscaled notch output w = A(z)/B(z)·x written linear in α:
+/// ```text
+/// d(n) = x(n) + x(n−2) − β·w(n−2)             φ(n) = 2x(n−1) − (1+β)·w(n−1)
+/// e(n) = d(n) + α(n−1)·φ(n)                   a-priori notch output: the error to minimise
+/// ψ(n) = φ(n) − α(n−1)(1+β)·ψ(n−1) − β·ψ(n−2)  φ filtered by 1/B(z) (Eq. 20): ψ = ∂e/∂α
+/// s(n) = λ·s(n−1) + (1−λ)·|x(n)|,  c(n) = λ·c(n−1) + (1−λ)
+/// m̂(n) = s(n)/c(n)                            input level (bias-corrected mean |x|)
+/// if m̂(n) > hold_level:                        scalar RLS on ψ̃ = ψ/m̂, ẽ = e/m̂ (Eq. 22)
+///     D = λ·m̂² + P·ψ²,   α(n) = clamp(α(n−1) − P·ψ·e/D, α(f_min), α(f_max)),
+///     P ← clamp(P·m̂²/D, MIN_POSITIVE, p_max)
+/// w(n) = d(n) + α(n)·φ(n)                       a-posteriori output, stored in the delay line
+/// y(n) = (1+β)/2 · w(n)                         returned
+/// ```
+/// (computed without dividing by c: D·c² = λs² + Pψ²c².)
+///
+/// * Sign: e = d + α·φ grows with α along ψ, so the Gauss–Newton step is α − k·e (descent on
+///   e²). The filtered ψ is the exact derivative of the notch output with respect to α (the
+///   recursive-prediction-error gradient); the paper's FRLS (Eq. 20–21) filters the input by
+///   1/B and regresses on the zero section, which drops the α-dependence of the poles.
+/// * Unbiased: the noise gain of the lattice notch, (1+β)/2, does not depend on α, so the
+///   minimum of E[e²] sits at the tone for white noise.
+/// * Scale-free: normalising the regression by the input level makes P dimensionless, so the
+///   defaults track a tone of any amplitude alike (an RLS without it converges at a speed set by
+///   P(0)·amplitude²).
+/// * Bounded: α is clamped to the tracking band (hence |α| ≤ ALPHA_MAX: poles inside the unit
+///   circle); P ≤ p_max stops covariance wind-up; P ≥ the smallest normal f64 lets it always
+///   recover.
+/// * Holding when starved: in a closed loop the notch removes the very signal it estimates from;
+///   once the bending decays only sensor noise is left and a normalised estimator would wander in
+///   it. The dead zone (`hold_level`, in input units) freezes α and P while the input level is
+///   below it, so the estimate holds until the signal returns. Only the user knows the noise
+///   level, hence the default 0 (off).
+/// * Non-finite input follows the module policy (rejected, state untouched, counted).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AdaptiveNotch {
+    cfg: AdaptiveNotchConfig,
+    coeffs: NotchCoefficients,
+    state: NotchState,
+    alpha_lo: f64,
+    alpha_hi: f64,
+    /// covariance P of α (normalised)
+    p: f64,
+    /// ψ(n−1), ψ(n−2)
+    psi1: f64,
+    psi2: f64,
+    /// s(n): exponentially weighted sum of |x|
+    level_sum: f64,
+    /// c(n) = 1 − λⁿ: its weight
+    level_norm: f64,
+    rejected: u64,
+    restarts: u64,
+}
+
+impl AdaptiveNotch {
+    /// Validate the configuration and start at f0 with covariance p0 and an empty delay line.
+    pub fn new(cfg: AdaptiveNotchConfig) -> CoreResult<Self> {
+        cfg.validate()?;
+        // validates β (rounding) exactly as the fixed notch does
+        NotchCoefficients::new(cfg.f0, cfg.bandwidth, cfg.fs)?;
+        let beta = beta_from_bandwidth(cfg.bandwidth, cfg.fs);
+        let alpha_lo = alpha_from_frequency(cfg.f_min, cfg.fs);
+        let alpha_hi = alpha_from_frequency(cfg.f_max, cfg.fs);
+        let mut notch = Self {
+            cfg,
+            coeffs: NotchCoefficients::from_parts(0.0, beta),
+            state: NotchState::default(),
+            alpha_lo,
+            alpha_hi,
+            p: cfg.p0,
+            psi1: 0.0,
+            psi2: 0.0,
+            level_sum: 0.0,
+            level_norm: 0.0,
+            rejected: 0,
+            restarts: 0,
+        };
+        notch.reset();
+        Ok(notch)
+    }
+
+    /// One FRLS step on `x`; returns x notched with the updated α (see the type's recurrence).
+    #[inline]
+    pub fn update(&mut self, x: f64) -> f64 {
+        let ax = libm::fabs(x);
+        if !(ax <= INPUT_LIMIT) {
+            // module policy: NaN, ±∞ and |x| > INPUT_LIMIT are rejected, state untouched
+            self.rejected += 1;
+            return x;
+        }
+        let c = self.coeffs;
+        let lam = self.cfg.forgetting;
+        let (x1, x2, w1, w2) = self.state.delays();
+        let (d, phi) = c.split(x, x1, x2, w1, w2);
+        let alpha = c.alpha();
+        let e = d + alpha * phi;
+        let psi = phi - alpha * c.one_plus_beta() * self.psi1 - c.beta() * self.psi2;
+        if !(libm::fabs(e) <= STATE_LIMIT && libm::fabs(psi) <= STATE_LIMIT) {
+            return self.restart(x);
+        }
+        let s = lam * self.level_sum + (1.0 - lam) * ax;
+        let cn = lam * self.level_norm + (1.0 - lam);
+        let (mut alpha_new, mut p_new) = (alpha, self.p);
+        // m̂ = s/c > hold_level, without the division
+        if s > self.cfg.hold_level * cn {
+            let c2 = cn * cn;
+            let pp = self.p * psi;
+            let inv = 1.0 / (lam * s * s + pp * psi * c2);
+            let a = alpha - pp * c2 * inv * e;
+            // not finite only if s² or P·ψ² under/overflowed: skip that step
+            if a.is_finite() {
+                alpha_new = a.clamp(self.alpha_lo, self.alpha_hi);
+                p_new = (self.p * s * s * inv).clamp(f64::MIN_POSITIVE, self.cfg.p_max);
+            }
+        }
+        let w = d + alpha_new * phi;
+        self.state.push(x, w);
+        self.psi2 = self.psi1;
+        self.psi1 = psi;
+        self.level_sum = s;
+        self.level_norm = cn;
+        self.p = p_new;
+        self.coeffs = c.with_alpha(alpha_new);
+        c.gain() * w
+    }
+
+    /// Last line of defence (see [`STATE_LIMIT`]): clear the delay lines, keep α, restart P at p0.
+    #[cold]
+    #[inline(never)]
+    fn restart(&mut self, x: f64) -> f64 {
+        self.restarts += 1;
+        self.state.reset();
+        self.psi1 = 0.0;
+        self.psi2 = 0.0;
+        self.p = self.cfg.p0;
+        self.state.push(x, x);
+        self.coeffs.gain() * x
+    }
+
+    /// Run [`update`](Self::update) over a block. Lengths must match.
+    pub fn process_block(&mut self, input: &[f64], output: &mut [f64]) -> CoreResult<()> {
+        if input.len() != output.len() {
+            return Err(CoreError::InvalidInput {
+                name: "output",
+                reason: "output must have the same length as input",
+            });
+        }
+        for (y, &x) in output.iter_mut().zip(input) {
+            *y = self.update(x);
+        }
+        Ok(())
+    }
+
+    /// As [`process_block`](Self::process_block), also writing α after each sample into `alpha`
+    /// (convert with f = arccos(−α)·fs/2π). All three lengths must match.
+    pub fn process_block_recording(
+        &mut self,
+        input: &[f64],
+        output: &mut [f64],
+        alpha: &mut [f64],
+    ) -> CoreResult<()> {
+        if input.len() != output.len() || input.len() != alpha.len() {
+            return Err(CoreError::InvalidInput {
+                name: "output",
+                reason: "output and alpha must have the same length as input",
+            });
+        }
+        for ((y, a), &x) in output.iter_mut().zip(alpha.iter_mut()).zip(input) {
+            *y = self.update(x);
+            *a = self.coeffs.alpha();
+        }
+        Ok(())
+    }
+
+    /// The current notch (to filter other channels with their own [`NotchState`]).
+    #[inline]
+    pub fn coefficients(&self) -> NotchCoefficients {
+        self.coeffs
+    }
+
+    /// Current frequency estimate in Hz, f̂ = arccos(−α)/(2πT).
+    #[inline]
+    pub fn frequency(&self) -> f64 {
+        libm::acos(-self.coeffs.alpha()) * self.cfg.fs / (2.0 * PI)
+    }
+
+    /// Current covariance P of the α estimate (normalised by the input level, dimensionless).
+    #[inline]
+    pub fn covariance(&self) -> f64 {
+        self.p
+    }
+
+    /// Current input level m̂ (bias-corrected exponentially weighted mean |x|; 0 before any
+    /// sample), the quantity compared with `hold_level`.
+    #[inline]
+    pub fn level(&self) -> f64 {
+        if self.level_norm > 0.0 {
+            self.level_sum / self.level_norm
+        } else {
+            0.0
+        }
+    }
+
+    /// Whether the dead zone currently holds the estimate (level ≤ `hold_level`).
+    #[inline]
+    pub fn holding(&self) -> bool {
+        !(self.level_sum > self.cfg.hold_level * self.level_norm)
+    }
+
+    /// Number of samples rejected since construction or the last reset (NaN, ±∞, |x| > 1e100).
+    #[inline]
+    pub fn rejected(&self) -> u64 {
+        self.rejected
+    }
+
+    /// Number of delay-line restarts since construction or the last reset (see [`STATE_LIMIT`]).
+    #[inline]
+    pub fn restarts(&self) -> u64 {
+        self.restarts
+    }
+
+    /// The configuration this notch was built with.
+    #[inline]
+    pub fn config(&self) -> &AdaptiveNotchConfig {
+        &self.cfg
+    }
+
+    /// Back to the state right after construction (α at f0, P = p0, empty delay lines, no level).
+    pub fn reset(&mut self) {
+        let alpha =
+            alpha_from_frequency(self.cfg.f0, self.cfg.fs).clamp(self.alpha_lo, self.alpha_hi);
+        self.coeffs = self.coeffs.with_alpha(alpha);
+        self.state.reset();
+        self.p = self.cfg.p0;
+        self.psi1 = 0.0;
+        self.psi2 = 0.0;
+        self.level_sum = 0.0;
+        self.level_norm = 0.0;
+        self.rejected = 0;
+        self.restarts = 0;
+    }
+
+    /// Move the notch to `f0` Hz (f_min ≤ f0 ≤ f_max) and restart the estimator there (P = p0);
+    /// the delay lines and the input level are kept, so the output has no restart transient.
+    pub fn retune(&mut self, f0: f64) -> CoreResult<()> {
+        check_open("f0", f0, 0.0, 0.5 * self.cfg.fs, "0 < f0 < fs/2")?;
+        if !(f0 >= self.cfg.f_min && f0 <= self.cfg.f_max) {
+            return Err(CoreError::InvalidParameter {
+                name: "f0",
+                allowed: "f_min <= f0 <= f_max",
+                value: f0,
+            });
+        }
+        let alpha = alpha_from_frequency(f0, self.cfg.fs).clamp(self.alpha_lo, self.alpha_hi);
+        self.coeffs = self.coeffs.with_alpha(alpha);
+        self.p = self.cfg.p0;
+        Ok(())
+    }
+}

@@ -1,0 +1,378 @@
+//! Time simulation of the loop, one control sample at a time.
+
+use super::config::{LoopConfig, NotchMode};
+use super::elastic::ElasticModel;
+use super::notch_wip::{AdaptiveNotch, NotchCoefficients, NotchState};
+use super::plant::{dot, ContinuousPlant, DiscreteStep, DELTA, THETA};
+use crate::error::{CoreError, CoreResult};
+use crate::pitch::{Actuator, BiquadState};
+
+/// The plant (or the onboard rigid model) with its exact steps and the actuator logic.
+#[derive(Debug, Clone)]
+struct PlantStepper {
+    full: DiscreteStep,
+    lin_sub: DiscreteStep,
+    ramp_sub: DiscreteStep,
+    substeps: usize,
+    x: Vec<f64>,
+    tmp: Vec<f64>,
+    c_theta: Vec<f64>,
+    c_rate: Vec<f64>,
+    c_slope: Vec<f64>,
+    c_defl: Vec<f64>,
+}
+
+impl PlantStepper {
+    fn new(p: &ContinuousPlant, t: f64, substeps: usize) -> CoreResult<Self> {
+        let h = t / substeps as f64;
+        Ok(Self {
+            full: p.zoh(t)?,
+            lin_sub: p.zoh(h)?,
+            ramp_sub: p.ramp(h)?,
+            substeps,
+            x: vec![0.0; p.dim()],
+            tmp: vec![0.0; p.dim()],
+            c_theta: p.c_theta.clone(),
+            c_rate: p.c_rate.clone(),
+            c_slope: p.c_slope.clone(),
+            c_defl: p.c_defl.clone(),
+        })
+    }
+
+    /// One control period with the command `u` (already clamped to the deflection limit).
+    /// Linear lag while |u − δ| ≤ R·τ (then it stays so for the whole period, the lag's rate
+    /// decays monotonically under a held command): one exact step. Otherwise sub-steps, each
+    /// either at the rate limit (δ̇ = ±R) or linear, decided at its start.
+    #[inline]
+    fn advance(&mut self, u: f64, act: &Actuator) {
+        let band = act.rate_limit * act.tau;
+        if (u - self.x[DELTA]).abs() <= band {
+            self.full.apply(&self.x, u, &mut self.tmp);
+            core::mem::swap(&mut self.x, &mut self.tmp);
+            return;
+        }
+        let lim = act.deflection_limit;
+        for _ in 0..self.substeps {
+            let gap = u - self.x[DELTA];
+            if gap.abs() > band {
+                let r = act.rate_limit.copysign(gap);
+                self.ramp_sub.apply(&self.x, r, &mut self.tmp);
+            } else {
+                self.lin_sub.apply(&self.x, u, &mut self.tmp);
+            }
+            core::mem::swap(&mut self.x, &mut self.tmp);
+            self.x[DELTA] = self.x[DELTA].clamp(-lim, lim);
+        }
+    }
+}
+
+/// One recorded control sample (values at t_n, before the plant advances).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// t_n [s]
+    pub time: f64,
+    /// actuator deflection δ(t_n) [rad]
+    pub delta: f64,
+    /// command computed at t_n, after the deflection clamp [rad]
+    pub delta_cmd: f64,
+    /// rigid pitch θ [rad]
+    pub theta: f64,
+    /// bending slope at the IMU θb [rad]
+    pub theta_b: f64,
+    /// sensed total pitch θT = θ − θb [rad]
+    pub theta_t: f64,
+    /// sensed total rate θ̇T [rad/s]
+    pub rate_t: f64,
+    /// bending deflection at the IMU [m]
+    pub deflection: f64,
+    /// notch centre in use [Hz] (NaN without a notch)
+    pub notch_frequency: f64,
+    /// estimator input: sensed pitch minus the rigid model's prediction [rad]
+    pub residual: f64,
+}
+
+/// The loop, advanced one control sample at a time by [`ClosedLoop::step`] (no allocation per
+/// step).
+#[derive(Debug, Clone)]
+pub struct ClosedLoop {
+    cfg: LoopConfig,
+    period: f64,
+    n: u64,
+    plant: PlantStepper,
+    model: Option<PlantStepper>,
+    lp: [BiquadState; 2],
+    notch_state: [NotchState; 2],
+    fixed: Option<NotchCoefficients>,
+    adaptive: Option<AdaptiveNotch>,
+    integral: f64,
+    u_prev: f64,
+}
+
+impl ClosedLoop {
+    /// Build the loop; `elastic = None` runs the rigid loop only.
+    pub fn new(cfg: LoopConfig, elastic: Option<&ElasticModel>) -> CoreResult<Self> {
+        cfg.validate()?;
+        let period = 1.0 / cfg.fs;
+        let p = ContinuousPlant::new(&cfg.rigid, cfg.actuator.tau, cfg.force_per_rad, elastic);
+        let plant = PlantStepper::new(&p, period, cfg.rate_substeps)?;
+        let (fixed, adaptive, model) = match cfg.notch {
+            NotchMode::Off => (None, None, None),
+            NotchMode::Fixed { f0, bandwidth } => (
+                Some(NotchCoefficients::new(f0, bandwidth, cfg.fs)?),
+                None,
+                None,
+            ),
+            NotchMode::Adaptive(a) => {
+                let rigid = ContinuousPlant::new(&cfg.rigid, cfg.actuator.tau, 0.0, None);
+                (
+                    None,
+                    Some(AdaptiveNotch::new(a)?),
+                    Some(PlantStepper::new(&rigid, period, cfg.rate_substeps)?),
+                )
+            }
+        };
+        Ok(Self {
+            cfg,
+            period,
+            n: 0,
+            plant,
+            model,
+            lp: Default::default(),
+            notch_state: Default::default(),
+            fixed,
+            adaptive,
+            integral: 0.0,
+            u_prev: 0.0,
+        })
+    }
+
+    /// Set the rigid state (θ, q) and the modal state (η, η̇) at t = 0 (lengths must match).
+    pub fn set_initial(
+        &mut self,
+        theta: f64,
+        rate: f64,
+        eta: &[f64],
+        eta_dot: &[f64],
+    ) -> CoreResult<()> {
+        let nm = (self.plant.x.len() - super::plant::ETA) / 2;
+        if eta.len() != nm || eta_dot.len() != nm {
+            return Err(CoreError::InvalidInput {
+                name: "initial",
+                reason: "initial modal displacement and velocity need one value per mode",
+            });
+        }
+        if !(theta.is_finite() && rate.is_finite())
+            || eta.iter().chain(eta_dot).any(|v| !v.is_finite())
+        {
+            return Err(CoreError::InvalidInput {
+                name: "initial",
+                reason: "initial state must be finite",
+            });
+        }
+        let x = &mut self.plant.x;
+        x[THETA] = theta;
+        x[THETA + 1] = rate;
+        x[super::plant::ETA..super::plant::ETA + nm].copy_from_slice(eta);
+        x[super::plant::ETA + nm..].copy_from_slice(eta_dot);
+        if let Some(m) = &mut self.model {
+            m.x[THETA] = theta;
+            m.x[THETA + 1] = rate;
+        }
+        Ok(())
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &LoopConfig {
+        &self.cfg
+    }
+
+    /// Current plant state `[δ, θ, q, x3, η…, η̇…]`.
+    pub fn state(&self) -> &[f64] {
+        &self.plant.x
+    }
+
+    /// One control sample with the pitch reference `theta_ref` at t_n: sense, filter, estimate,
+    /// control, then advance the plant to t_(n+1). Returns the sample at t_n.
+    #[inline]
+    pub fn step(&mut self, theta_ref: f64) -> Sample {
+        let x = &self.plant.x;
+        let theta_t = dot(&self.plant.c_theta, x);
+        let rate_t = dot(&self.plant.c_rate, x);
+        let (mut zt, mut zr) = (theta_t, rate_t);
+        if let Some(f) = &self.cfg.rolloff {
+            zt = self.lp[0].process(f, zt);
+            zr = self.lp[1].process(f, zr);
+        }
+        let mut residual = f64::NAN;
+        let mut notch_frequency = f64::NAN;
+        if let (Some(est), Some(model)) = (&mut self.adaptive, &self.model) {
+            residual = theta_t - model.x[THETA];
+            est.update(residual);
+            let c = est.coefficients();
+            notch_frequency = est.frequency();
+            zt = self.notch_state[0].process(&c, zt);
+            zr = self.notch_state[1].process(&c, zr);
+        } else if let Some(c) = &self.fixed {
+            notch_frequency = c.frequency(self.cfg.fs);
+            zt = self.notch_state[0].process(c, zt);
+            zr = self.notch_state[1].process(c, zr);
+        }
+        let g = &self.cfg.controller;
+        let e = zt - theta_ref;
+        let lim = self.cfg.actuator.deflection_limit;
+        let u = (g.kp * e + g.kd * zr + g.ki * self.integral).clamp(-lim, lim);
+        self.integral += self.period * e;
+        let applied = if self.cfg.delay_samples == 1 {
+            core::mem::replace(&mut self.u_prev, u)
+        } else {
+            u
+        };
+        let sample = Sample {
+            time: self.n as f64 * self.period,
+            delta: x[DELTA],
+            delta_cmd: u,
+            theta: x[THETA],
+            theta_b: dot(&self.plant.c_slope, x),
+            theta_t,
+            rate_t,
+            deflection: dot(&self.plant.c_defl, x),
+            notch_frequency,
+            residual,
+        };
+        self.plant.advance(applied, &self.cfg.actuator);
+        if let Some(m) = &mut self.model {
+            m.advance(applied, &self.cfg.actuator);
+        }
+        self.n += 1;
+        sample
+    }
+
+    /// `true` while every plant state is finite and |θb| ≤ the divergence bound.
+    pub fn is_bounded(&self) -> bool {
+        let x = &self.plant.x;
+        x.iter().all(|v| v.is_finite())
+            && dot(&self.plant.c_slope, x).abs() <= self.cfg.divergence_bound
+    }
+
+    /// Time of the next sample.
+    pub fn time(&self) -> f64 {
+        self.n as f64 * self.period
+    }
+}
+
+/// A simulated run: named arrays, one entry per control sample.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LoopResponse {
+    /// t_n [s]
+    pub time: Vec<f64>,
+    /// actuator deflection [rad]
+    pub delta: Vec<f64>,
+    /// actuator command [rad]
+    pub delta_cmd: Vec<f64>,
+    /// rigid pitch θ [rad]
+    pub theta: Vec<f64>,
+    /// bending slope at the IMU θb [rad]
+    pub theta_b: Vec<f64>,
+    /// sensed θT [rad]
+    pub theta_t: Vec<f64>,
+    /// sensed θ̇T [rad/s]
+    pub rate_t: Vec<f64>,
+    /// IMU bending deflection [m]
+    pub deflection: Vec<f64>,
+    /// notch centre in use [Hz] (NaN without notch)
+    pub notch_frequency: Vec<f64>,
+    /// estimator input [rad] (NaN unless adaptive)
+    pub residual: Vec<f64>,
+    /// `Some(t)` if the run stopped at t because the state left the divergence bound
+    pub diverged_at: Option<f64>,
+}
+
+impl LoopResponse {
+    fn with_capacity(n: usize) -> Self {
+        let v = || Vec::with_capacity(n);
+        Self {
+            time: v(),
+            delta: v(),
+            delta_cmd: v(),
+            theta: v(),
+            theta_b: v(),
+            theta_t: v(),
+            rate_t: v(),
+            deflection: v(),
+            notch_frequency: v(),
+            residual: v(),
+            diverged_at: None,
+        }
+    }
+
+    fn push(&mut self, s: &Sample) {
+        self.time.push(s.time);
+        self.delta.push(s.delta);
+        self.delta_cmd.push(s.delta_cmd);
+        self.theta.push(s.theta);
+        self.theta_b.push(s.theta_b);
+        self.theta_t.push(s.theta_t);
+        self.rate_t.push(s.rate_t);
+        self.deflection.push(s.deflection);
+        self.notch_frequency.push(s.notch_frequency);
+        self.residual.push(s.residual);
+    }
+}
+
+/// Run `n_samples` control samples from the state already set in `lp` with the pitch reference
+/// `reference` (one value per sample, or empty for zero). A run that leaves the divergence bound
+/// stops there and reports it in [`LoopResponse::diverged_at`] (the samples so far are kept).
+pub fn run(lp: &mut ClosedLoop, n_samples: usize, reference: &[f64]) -> CoreResult<LoopResponse> {
+    if !reference.is_empty() && reference.len() != n_samples {
+        return Err(CoreError::InvalidInput {
+            name: "reference",
+            reason: "one reference value per sample (or none)",
+        });
+    }
+    if reference.iter().any(|v| !v.is_finite()) {
+        return Err(CoreError::InvalidInput {
+            name: "reference",
+            reason: "reference values must be finite",
+        });
+    }
+    if n_samples == 0 || n_samples > 200_000_000 {
+        return Err(CoreError::InvalidParameter {
+            name: "n_samples",
+            allowed: "1 <= n_samples <= 2e8",
+            value: n_samples as f64,
+        });
+    }
+    let mut out = LoopResponse::with_capacity(n_samples);
+    for i in 0..n_samples {
+        let r = if reference.is_empty() {
+            0.0
+        } else {
+            reference[i]
+        };
+        let s = lp.step(r);
+        out.push(&s);
+        if !lp.is_bounded() {
+            out.diverged_at = Some(lp.time());
+            break;
+        }
+    }
+    Ok(out)
+}
+
+/// Build the loop, set the initial state (`None`: at rest) and run `t_end` seconds
+/// (`round(t_end·fs)` samples).
+pub fn simulate(
+    cfg: LoopConfig,
+    elastic: Option<&ElasticModel>,
+    t_end: f64,
+    reference: &[f64],
+    initial: Option<(f64, f64, &[f64], &[f64])>,
+) -> CoreResult<LoopResponse> {
+    crate::error::check_open("t_end", t_end, 0.0, 1e6, "0 < t_end < 1e6 s")?;
+    let mut lp = ClosedLoop::new(cfg, elastic)?;
+    if let Some((th, q, eta, eta_dot)) = initial {
+        lp.set_initial(th, q, eta, eta_dot)?;
+    }
+    let n = (t_end * cfg.fs).round().max(1.0) as usize;
+    run(&mut lp, n, reference)
+}
