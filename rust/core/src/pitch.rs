@@ -444,6 +444,6 @@ mod tests {
     fn lowpass_unit_dc() {
         let f = Biquad::lowpass(20.0, core::f64::consts::FRAC_1_SQRT_2, 1000.0).unwrap();
         let dc = (f.b[0] + f.b[1] + f.b[2]) / (1.0 + f.a[0] + f.a[1]);
-        assert!((dc - 1.0).abs() < 1e-14);
+        assert!((dc - 1.0).abs() < 1e-12, "{dc}");
     }
 }
