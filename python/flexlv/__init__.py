@@ -11,3 +11,7 @@ The numeric work runs in a Rust core (``flexlv._core``); this package is the pub
 from flexlv._core import ConvergenceError, DivergenceError, __version__
 
 __all__ = ["ConvergenceError", "DivergenceError", "__version__"]
+from flexlv.pitch import RigidPitch  # noqa: E402  (issue 6: pitch loop)
+from flexlv.loop import ElasticModel, LinearAnalysis, LoopResponse, PitchLoop  # noqa: E402
+
+__all__ += ["RigidPitch", "ElasticModel", "LinearAnalysis", "LoopResponse", "PitchLoop"]

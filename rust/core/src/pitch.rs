@@ -364,6 +364,19 @@ impl Biquad {
         })
     }
 
+    /// Second-order high-pass `s²/(s² + 2ζωc s + ωc²)`, bilinear with pre-warping:
+    /// `b = [1, −2, 1]/D`, `a` as [`Biquad::lowpass`]. With ζ = 1/√2 it is
+    /// `scipy.signal.butter(2, fc, "highpass", fs=fs)`. Unit gain at Nyquist, zero at DC.
+    pub fn highpass(fc: f64, zeta: f64, fs: f64) -> CoreResult<Self> {
+        let lp = Self::lowpass(fc, zeta, fs)?;
+        let k = libm::tan(core::f64::consts::PI * fc / fs);
+        let d = 1.0 + 2.0 * zeta * k + k * k;
+        Ok(Self {
+            b: [1.0 / d, -2.0 / d, 1.0 / d],
+            a: lp.a,
+        })
+    }
+
     /// From the notch's normalised `b`, `a` (a0 = 1).
     pub fn from_ba(b: [f64; 3], a: [f64; 3]) -> Self {
         Self {

@@ -38,6 +38,10 @@ pub struct LoopConfig {
     pub rolloff: Option<Biquad>,
     /// notch in the feedback path
     pub notch: NotchMode,
+    /// filter applied to the estimator input (sensed pitch minus the rigid prediction) before the
+    /// FRLS update: removes the quasi-static elastic deflection that follows the actuator in the
+    /// rigid-body band (`None`: the raw residual)
+    pub estimator_prefilter: Option<Biquad>,
     /// computational delay in samples (0: δcmd(n) acts from t_n; 1: from t_(n+1))
     pub delay_samples: usize,
     /// |θb| above this [rad] (or any non-finite state) stops the run and reports divergence
@@ -86,12 +90,17 @@ impl LoopConfig {
             self.actuator.deflection_limit,
         )?;
         Controller::new(self.controller.kp, self.controller.kd, self.controller.ki)?;
-        if let Some(f) = &self.rolloff {
-            if f.b.iter().chain(f.a.iter()).any(|v| !v.is_finite()) {
-                return Err(CoreError::InvalidInput {
-                    name: "rolloff",
-                    reason: "filter coefficients must be finite",
-                });
+        for (name, f) in [
+            ("rolloff", &self.rolloff),
+            ("estimator_prefilter", &self.estimator_prefilter),
+        ] {
+            if let Some(f) = f {
+                if f.b.iter().chain(f.a.iter()).any(|v| !v.is_finite()) {
+                    return Err(CoreError::InvalidInput {
+                        name,
+                        reason: "filter coefficients must be finite",
+                    });
+                }
             }
         }
         match self.notch {

@@ -101,6 +101,7 @@ pub struct ClosedLoop {
     plant: PlantStepper,
     model: Option<PlantStepper>,
     lp: [BiquadState; 2],
+    prefilter: BiquadState,
     notch_state: [NotchState; 2],
     fixed: Option<NotchCoefficients>,
     adaptive: Option<AdaptiveNotch>,
@@ -138,6 +139,7 @@ impl ClosedLoop {
             plant,
             model,
             lp: Default::default(),
+            prefilter: BiquadState::default(),
             notch_state: Default::default(),
             fixed,
             adaptive,
@@ -207,7 +209,11 @@ impl ClosedLoop {
         let mut notch_frequency = f64::NAN;
         if let (Some(est), Some(model)) = (&mut self.adaptive, &self.model) {
             residual = theta_t - model.x[THETA];
-            est.update(residual);
+            let input = match &self.cfg.estimator_prefilter {
+                Some(f) => self.prefilter.process(f, residual),
+                None => residual,
+            };
+            est.update(input);
             let c = est.coefficients();
             notch_frequency = est.frequency();
             zt = self.notch_state[0].process(&c, zt);
