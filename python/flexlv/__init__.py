@@ -9,9 +9,33 @@ The numeric work runs in a Rust core (``flexlv._core``); this package is the pub
 """
 
 from flexlv._core import ConvergenceError, DivergenceError, __version__
+from flexlv.structure import (
+    Convergence,
+    CriticalForce,
+    FrequencySweep,
+    JointedBeam,
+    Modes,
+    RitzModel,
+    critical_force_points,
+)
 
-__all__ = ["ConvergenceError", "DivergenceError", "__version__"]
-from flexlv.pitch import RigidPitch  # noqa: E402  (issue 6: pitch loop)
-from flexlv.loop import ElasticModel, LinearAnalysis, LoopResponse, PitchLoop  # noqa: E402
+from flexlv.pitch import RigidPitch  # issue 6: pitch loop
+from flexlv.loop import ElasticModel, LinearAnalysis, LoopResponse, PitchLoop
 
-__all__ += ["RigidPitch", "ElasticModel", "LinearAnalysis", "LoopResponse", "PitchLoop"]
+__all__ = [
+    "ConvergenceError",
+    "DivergenceError",
+    "__version__",
+    "JointedBeam",
+    "Modes",
+    "RitzModel",
+    "CriticalForce",
+    "FrequencySweep",
+    "Convergence",
+    "critical_force_points",
+    "RigidPitch",
+    "ElasticModel",
+    "LinearAnalysis",
+    "LoopResponse",
+    "PitchLoop",
+]
