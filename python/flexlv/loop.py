@@ -27,25 +27,27 @@ __all__ = [
     "LoopResponse",
     "LinearAnalysis",
     "DEFAULT_LOOP",
+    "PaperVehicle",
     "bending_band",
 ]
 
 #: The default loop (chosen from the linear analysis, see ``PitchLoop`` and the README).
 DEFAULT_LOOP = dict(
     fs=1000.0,
-    bandwidth=4.0,
+    bandwidth=5.0,
     bandwidth_damping=0.7,
     ki=0.0,
-    tau=0.01,
+    tau=0.005,
     rate_limit=math.radians(20.0),
     deflection_limit=math.radians(5.0),
-    rolloff_hz=40.0,
+    rolloff_hz=50.0,
     rolloff_damping=1.0 / math.sqrt(2.0),
     delay_samples=1,
     notch_bandwidth=8.0,
     forgetting=0.995,
-    estimator_highpass_hz=10.0,
-    estimator_band=(10.0, 400.0),
+    estimator_highpass_hz=20.0,
+    estimator_band=(20.0, 400.0),
+    observer_hz=2.0,
     force_per_rad=2.0e5,
     damping=0.005,
     divergence_bound=0.1,
@@ -248,20 +250,39 @@ class LinearAnalysis:
         return axes
 
 
-def _elastic_from_vehicle(vehicle, p0: float, n_modes: int, zeta, x_imu: float, x_force: float) -> ElasticModel:
-    """Dimensional modal model of ``vehicle`` at the follower force ``p0`` (EI/L²) from the Ritz
-    model of the structural core: ``K = Ω² K̄(P0)``, ``C = Ω diag(2ζᵢλᵢ²)``,
+@dataclass(frozen=True)
+class PaperVehicle:
+    """The paper's vehicle (§4.2) as the loop needs it: L1 = 4 m, L2 = 16 m, EI = 8.1997e10 N·m²,
+    kr = 3000·EI/L, ks = 3000·EI/L³, and a mass per unit length of 1500 kg/m (30 t; the paper gives
+    none). Used when no ``flexlv.Vehicle`` is passed."""
+
+    ei: float = 8.1997e10
+    length: float = 20.0
+    mass_per_length: float = 1500.0
+    l1: float = 0.2
+    kr: float = 3000.0
+    ks: float = 3000.0
+
+    @property
+    def beam(self):
+        from flexlv.structure import JointedBeam
+
+        return JointedBeam(l1=self.l1, kr=self.kr, ks=self.ks)
+
+
+def _elastic_from_ritz(model, vehicle, p0: float, zeta, x_imu: float, x_force: float) -> ElasticModel:
+    """Dimensional modal model at the follower force ``p0`` (EI/L²) from the non-dimensional
+    Ritz model of the structural core: ``K = Ω² K̄(P0)``, ``C = Ω diag(2ζᵢλᵢ²)``,
     ``b = φ(x_F)/(m L²)``, ``slope = φ′(x_IMU)``, ``deflection = L φ(x_IMU)``, Ω = √(EI/(mL⁴))."""
-    beam = vehicle.beam
-    model = beam.ritz(n_modes=n_modes)
-    lam = np.asarray(beam.modes(n=n_modes).lam, dtype=float)
+    n = model.n
+    lam = np.asarray(model.modes.lam, dtype=float)
     kbar = np.asarray(model.stiffness(p0), dtype=float)
-    phi_f = np.asarray(model.shapes(np.array([x_force]), derivative=0))[0]
-    phi_i = np.asarray(model.shapes(np.array([x_imu]), derivative=0))[0]
-    dphi_i = np.asarray(model.shapes(np.array([x_imu]), derivative=1))[0]
+    phi_f = np.asarray(model.modes.shape([x_force], derivative=0))[0]
+    phi_i = np.asarray(model.modes.shape([x_imu], derivative=0))[0]
+    dphi_i = np.asarray(model.modes.shape([x_imu], derivative=1))[0]
     ei, length, m = float(vehicle.ei), float(vehicle.length), float(vehicle.mass_per_length)
     omega = math.sqrt(ei / (m * length**4))
-    zeta = np.broadcast_to(np.asarray(zeta, dtype=float), (n_modes,))
+    zeta = np.broadcast_to(np.asarray(zeta, dtype=float), (n,))
     return ElasticModel(
         k=kbar * omega**2,
         c=np.diag(2.0 * zeta * lam**2 * omega),
@@ -278,7 +299,7 @@ class PitchLoop:
     ----------
     vehicle
         The dimensional vehicle (``ei``, ``length``, ``mass_per_length`` and its non-dimensional
-        ``beam``), e.g. ``flexlv.Vehicle.paper_example()``. May be ``None`` if ``elastic`` is given.
+        ``beam``), e.g. ``flexlv.Vehicle.paper_example()``; default: :class:`PaperVehicle`.
     n_modes : int
         Elastic modes of the Ritz model (8, as the paper).
     damping : float or array
@@ -342,7 +363,7 @@ class PitchLoop:
     ):
         d = DEFAULT_LOOP
         if vehicle is None and elastic is None:
-            raise ValueError("PitchLoop needs a vehicle or an elastic(p0) model")
+            vehicle = PaperVehicle()
         self.vehicle = vehicle
         if not (isinstance(n_modes, (int, np.integer)) and 1 <= n_modes <= 40):
             raise ValueError(f"n_modes = {n_modes!r} is out of range; allowed: integer 1 <= n_modes <= 40")
@@ -393,6 +414,7 @@ class PitchLoop:
             raise ValueError(f"forgetting = {forgetting!r} is out of range; allowed: 0 < forgetting <= 1")
         self.divergence_bound = _check_positive("divergence_bound", d["divergence_bound"] if divergence_bound is None else divergence_bound)
         self._elastic = elastic
+        self._ritz = None
         self._cache: dict = {}
 
     # ----------------------------------------------------------------- models
@@ -403,12 +425,15 @@ class PitchLoop:
             raise ValueError(f"p0 = {p0!r} is out of range; allowed: finite")
         key = round(p0, 12)
         if key not in self._cache:
-            if self._elastic is not None:
-                em = self._elastic(p0)
-            else:
-                em = _elastic_from_vehicle(self.vehicle, p0, self.n_modes, self.damping, self.x_imu, self.x_force)
-            self._cache[key] = em
+            self._cache[key] = self._build_elastic(p0)
         return self._cache[key]
+
+    def _build_elastic(self, p0: float) -> ElasticModel:
+        if self._elastic is not None:
+            return self._elastic(p0)
+        if self._ritz is None:
+            self._ritz = self.vehicle.beam.ritz(n_modes=self.n_modes)
+        return _elastic_from_ritz(self._ritz, self.vehicle, p0, self.damping, self.x_imu, self.x_force)
 
     def _min_frequency(self) -> float:
         ev = self.elastic_model(0.0).eigenvalues()
@@ -443,7 +468,7 @@ class PitchLoop:
                 lo, hi = prev, p
                 while hi - lo > rel_tol * hi:
                     mid = 0.5 * (lo + hi)
-                    if _core_growth(self, mid) > 0:
+                    if float(np.max(self._build_elastic(mid).eigenvalues().real)) > 0:
                         hi = mid
                     else:
                         lo = mid
@@ -482,6 +507,7 @@ class PitchLoop:
                 f_min=min(DEFAULT_LOOP["estimator_band"][0], float(notch_f0)),
                 f_max=max(min(DEFAULT_LOOP["estimator_band"][1], 0.45 * self.fs), float(notch_f0)),
                 estimator_highpass_hz=DEFAULT_LOOP["estimator_highpass_hz"],
+                observer_hz=DEFAULT_LOOP["observer_hz"],
             )
         return cfg
 
@@ -618,11 +644,3 @@ class PitchLoop:
             f"delay={self.delay_samples}, notch bandwidth={self.notch_bandwidth:g} Hz, "
             f"IMU at x={self.x_imu:g}, {self.n_modes} modes, ζ={self.damping})"
         )
-
-
-def _core_growth(loop: PitchLoop, p0: float) -> float:
-    # bisection points are not cached (each is a new P0)
-    em = loop._elastic(p0) if loop._elastic is not None else _elastic_from_vehicle(
-        loop.vehicle, p0, loop.n_modes, loop.damping, loop.x_imu, loop.x_force
-    )
-    return float(np.max(em.eigenvalues().real))

@@ -132,6 +132,7 @@ fn config_from(d: &Bound<'_, PyDict>) -> PyResult<LoopConfig> {
             None => None,
             Some(fc) => Some(Biquad::highpass(fc, std::f64::consts::FRAC_1_SQRT_2, fs).map_err(e)?),
         },
+        observer_hz: or(d, "observer_hz", 2.0)?,
         delay_samples: count(d, "delay_samples", 1)?,
         divergence_bound: or(d, "divergence_bound", 0.1)?,
         rate_substeps: count(d, "rate_substeps", 16)?,

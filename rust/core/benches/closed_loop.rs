@@ -1,7 +1,62 @@
-//! criterion benches of the `closed_loop` stage (placeholder until its issue lands).
+//! criterion benches of the pitch loop: one control sample of the full loop (8 modes, adaptive
+//! notch, linear actuator), one second of simulated flight at 1 kHz, and the linear analysis.
 use criterion::{criterion_group, criterion_main, Criterion};
+use flexlv_core::closed_loop::{
+    analyse, AdaptiveNotchConfig, ClosedLoop, ElasticModel, LoopConfig, NotchMode,
+};
+use flexlv_core::modes::JointedBeam;
+use flexlv_core::pitch::{Actuator, Biquad, Controller, RigidPitch};
+use flexlv_core::ritz::RitzModel;
+use std::hint::black_box;
 
-fn placeholder(_c: &mut Criterion) {}
+fn setup() -> (LoopConfig, ElasticModel) {
+    let beam = JointedBeam::new(0.2, 3000.0, 3000.0).unwrap();
+    let ritz = RitzModel::new(&beam, 8).unwrap();
+    let el = ElasticModel::from_ritz(&ritz, 102.0, &[0.005], 0.04, 1.0, 8.1997e10, 20.0, 1500.0)
+        .unwrap();
+    let rigid = RigidPitch::default();
+    let fs = 1000.0;
+    let cfg = LoopConfig {
+        fs,
+        rigid,
+        actuator: Actuator::new(0.005, 0.349, 0.0873).unwrap(),
+        controller: Controller::pd_for_bandwidth(&rigid, 5.0, 0.7).unwrap(),
+        force_per_rad: 2.0e5,
+        rolloff: Some(Biquad::lowpass(50.0, std::f64::consts::FRAC_1_SQRT_2, fs).unwrap()),
+        notch: NotchMode::Adaptive(AdaptiveNotchConfig {
+            f_min: 20.0,
+            f_max: 400.0,
+            ..AdaptiveNotchConfig::new(fs, 57.0, 8.0)
+        }),
+        estimator_prefilter: Some(
+            Biquad::highpass(20.0, std::f64::consts::FRAC_1_SQRT_2, fs).unwrap(),
+        ),
+        observer_hz: 2.0,
+        delay_samples: 1,
+        divergence_bound: 0.1,
+        rate_substeps: 16,
+    };
+    (cfg, el)
+}
 
-criterion_group!(benches, placeholder);
+fn bench(c: &mut Criterion) {
+    let (cfg, el) = setup();
+    let mut lp = ClosedLoop::new(cfg, Some(&el)).unwrap();
+    c.bench_function("loop step (8 modes, adaptive notch)", |b| {
+        b.iter(|| black_box(lp.step(black_box(0.0035))))
+    });
+    c.bench_function("loop 1 s at 1 kHz (8 modes, adaptive)", |b| {
+        b.iter(|| {
+            let mut lp = ClosedLoop::new(cfg, Some(&el)).unwrap();
+            for _ in 0..1000 {
+                black_box(lp.step(0.0035));
+            }
+        })
+    });
+    c.bench_function("linear analysis (8 modes, notch)", |b| {
+        b.iter(|| black_box(analyse(&cfg, Some(&el), Some(44.0)).unwrap()))
+    });
+}
+
+criterion_group!(benches, bench);
 criterion_main!(benches);

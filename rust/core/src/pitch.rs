@@ -399,7 +399,17 @@ impl Biquad {
     }
 }
 
-/// State of a [`Biquad`] in transposed direct form II:
+/// Zero for magnitudes below 1e-150 (keeps decaying states out of the slow subnormal range).
+#[inline(always)]
+fn flush(v: f64) -> f64 {
+    if v.abs() < 1e-150 {
+        0.0
+    } else {
+        v
+    }
+}
+
+/// State of a [`Biquad`] in transposed direct form II (states flushed to zero below 1e-150):
 /// ```text
 /// y(n)  = b0·x(n) + s1(n)
 /// s1(n+1) = b1·x(n) − a1·y(n) + s2(n)
@@ -416,8 +426,8 @@ impl BiquadState {
     #[inline]
     pub fn process(&mut self, c: &Biquad, x: f64) -> f64 {
         let y = c.b[0] * x + self.s1;
-        self.s1 = c.b[1] * x - c.a[0] * y + self.s2;
-        self.s2 = c.b[2] * x - c.a[1] * y;
+        self.s1 = flush(c.b[1] * x - c.a[0] * y + self.s2);
+        self.s2 = flush(c.b[2] * x - c.a[1] * y);
         y
     }
 

@@ -42,6 +42,10 @@ pub struct LoopConfig {
     /// FRLS update: removes the quasi-static elastic deflection that follows the actuator in the
     /// rigid-body band (`None`: the raw residual)
     pub estimator_prefilter: Option<Biquad>,
+    /// bandwidth [Hz] of the correction that keeps the onboard rigid model on the sensed pitch
+    /// (a Luenberger observer; the open-loop model of the unstable airframe would drift away
+    /// from the vehicle on round-off alone); well below the bending band
+    pub observer_hz: f64,
     /// computational delay in samples (0: δcmd(n) acts from t_n; 1: from t_(n+1))
     pub delay_samples: usize,
     /// |θb| above this [rad] (or any non-finite state) stops the run and reports divergence
@@ -60,6 +64,13 @@ impl LoopConfig {
             -f64::MIN_POSITIVE,
             f64::INFINITY,
             "0 <= force_per_rad < inf",
+        )?;
+        check_open(
+            "observer_hz",
+            self.observer_hz,
+            0.0,
+            0.05 * self.fs,
+            "0 < observer_hz < fs/20",
         )?;
         if self.delay_samples > 1 {
             return Err(CoreError::InvalidParameter {

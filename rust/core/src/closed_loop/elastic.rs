@@ -139,6 +139,52 @@ impl ElasticModel {
         )
     }
 
+    /// From the structural core's Ritz model at the follower force `p0` (units of EI/L²), with
+    /// modal damping ratios `zeta` (one per mode, or one for all), the IMU at `x_imu` and the
+    /// control force at `x_force` (non-dimensional, from the nose), for a vehicle of bending
+    /// stiffness `ei` [N·m²], length [m] and mass per unit length [kg/m].
+    #[allow(clippy::too_many_arguments)]
+    pub fn from_ritz(
+        ritz: &crate::ritz::RitzModel,
+        p0: f64,
+        zeta: &[f64],
+        x_imu: f64,
+        x_force: f64,
+        ei: f64,
+        length: f64,
+        mass_per_length: f64,
+    ) -> CoreResult<Self> {
+        crate::error::check_open("p0", p0, -1e7, 1e7, "|p0| < 1e7")?;
+        let x_imu = crate::modes::check_position("x_imu", x_imu)?;
+        let x_force = crate::modes::check_position("x_force", x_force)?;
+        let n = ritz.n();
+        let zeta: Vec<f64> = match zeta.len() {
+            1 => vec![zeta[0]; n],
+            m if m == n => zeta.to_vec(),
+            _ => {
+                return Err(CoreError::InvalidInput {
+                    name: "damping",
+                    reason: "one damping ratio, or one per mode",
+                })
+            }
+        };
+        let k = ritz.stiffness(p0);
+        let k_bar: Vec<f64> = (0..n * n).map(|ij| k[(ij / n, ij % n)]).collect();
+        let modes = &ritz.modes;
+        let at = |x: f64, d: usize| -> Vec<f64> { (0..n).map(|i| modes.value(i, x, d)).collect() };
+        Self::from_nondimensional(
+            &k_bar,
+            &modes.lam,
+            &zeta,
+            &at(x_force, 0),
+            &at(x_imu, 0),
+            &at(x_imu, 1),
+            ei,
+            length,
+            mass_per_length,
+        )
+    }
+
     /// Number of modes N.
     pub fn n_modes(&self) -> usize {
         self.n

@@ -29,32 +29,44 @@ pub const RATE: usize = 2;
 /// Index of the first modal coordinate η₁.
 pub const ETA: usize = 4;
 
-/// `x⁺ = Φx + Γu` (row-major Φ).
+/// Magnitudes below this are flushed to zero after every step. Decaying high modes would
+/// otherwise reach the subnormal range after tens of seconds, where arithmetic is ~100× slower;
+/// 1e-150 is ~140 orders of magnitude below any physical state, so the flush changes nothing.
+pub const FLUSH_BELOW: f64 = 1e-150;
+
+/// `x⁺ = Φx + Γu`. Φ is stored column-major so that the product is a sum of independent
+/// column updates (vectorisable, no serial dependency between rows).
 #[derive(Debug, Clone, PartialEq)]
 pub struct DiscreteStep {
     /// state dimension
     pub n: usize,
-    /// Φ, n×n row-major
+    /// Φ, n×n row-major (for inspection)
     pub phi: Vec<f64>,
+    /// Φ column-major
+    phi_cols: Vec<f64>,
     /// Γ, n
     pub gamma: Vec<f64>,
 }
 
 impl DiscreteStep {
-    /// `out = Φx + Γu`.
+    /// `out = Φx + Γu`, entries below [`FLUSH_BELOW`] set to zero.
     #[inline]
     pub fn apply(&self, x: &[f64], u: f64, out: &mut [f64]) {
         let n = self.n;
-        for ((o, row), g) in out
-            .iter_mut()
-            .zip(self.phi.chunks_exact(n))
-            .zip(&self.gamma)
-        {
-            let mut acc = g * u;
-            for (a, b) in row.iter().zip(x) {
-                acc += a * b;
+        for (o, g) in out.iter_mut().zip(&self.gamma) {
+            *o = g * u;
+        }
+        for (col, &xj) in self.phi_cols.chunks_exact(n).zip(x) {
+            if xj != 0.0 {
+                for (o, a) in out.iter_mut().zip(col) {
+                    *o += a * xj;
+                }
             }
-            *o = acc;
+        }
+        for o in out.iter_mut() {
+            if o.abs() < FLUSH_BELOW {
+                *o = 0.0;
+            }
         }
     }
 
@@ -86,7 +98,18 @@ impl DiscreteStep {
             }
         }
         let gamma = (0..n).map(|i| e[(i, n)]).collect();
-        Ok(Self { n, phi, gamma })
+        let mut phi_cols = Vec::with_capacity(n * n);
+        for j in 0..n {
+            for i in 0..n {
+                phi_cols.push(e[(i, j)]);
+            }
+        }
+        Ok(Self {
+            n,
+            phi,
+            phi_cols,
+            gamma,
+        })
     }
 }
 

@@ -66,6 +66,32 @@ impl PlantStepper {
     }
 }
 
+/// Observer gain L (Ackermann) for the rigid block `[θ, q, x3]` of the one-sample model `step`
+/// with the output θ: the error dynamics `Φr − L·C` get the real poles `exp(−2π·f·k·T)`,
+/// k = 0.8, 1, 1.25, `f = observer_hz`.
+fn observer_gain_for(step: &DiscreteStep, observer_hz: f64, period: f64) -> CoreResult<[f64; 3]> {
+    use nalgebra::{Matrix3, Vector3};
+    let n = step.n;
+    let phi = Matrix3::from_fn(|i, j| step.phi[(THETA + i) * n + THETA + j]);
+    let c = nalgebra::RowVector3::new(1.0, 0.0, 0.0);
+    let obs = Matrix3::from_rows(&[c, c * phi, c * phi * phi]);
+    let inv = obs.try_inverse().ok_or(CoreError::InvalidInput {
+        name: "rigid coefficients",
+        reason: "the rigid pitch is not observable from θ (observer for the estimator)",
+    })?;
+    let w = 2.0 * core::f64::consts::PI * observer_hz * period;
+    let z = [(-0.8 * w).exp(), (-w).exp(), (-1.25 * w).exp()];
+    let eye = Matrix3::identity();
+    let p = (phi - eye * z[0]) * (phi - eye * z[1]) * (phi - eye * z[2]);
+    let l = p * inv * Vector3::new(0.0, 0.0, 1.0);
+    if l.iter().any(|v| !v.is_finite()) {
+        return Err(CoreError::NoConvergence {
+            what: "observer gain of the rigid model",
+        });
+    }
+    Ok([l[0], l[1], l[2]])
+}
+
 /// One recorded control sample (values at t_n, before the plant advances).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample {
@@ -100,6 +126,7 @@ pub struct ClosedLoop {
     n: u64,
     plant: PlantStepper,
     model: Option<PlantStepper>,
+    observer_gain: [f64; 3],
     lp: [BiquadState; 2],
     prefilter: BiquadState,
     notch_state: [NotchState; 2],
@@ -116,6 +143,7 @@ impl ClosedLoop {
         let period = 1.0 / cfg.fs;
         let p = ContinuousPlant::new(&cfg.rigid, cfg.actuator.tau, cfg.force_per_rad, elastic);
         let plant = PlantStepper::new(&p, period, cfg.rate_substeps)?;
+        let mut observer_gain = [0.0; 3];
         let (fixed, adaptive, model) = match cfg.notch {
             NotchMode::Off => (None, None, None),
             NotchMode::Fixed { f0, bandwidth } => (
@@ -125,11 +153,9 @@ impl ClosedLoop {
             ),
             NotchMode::Adaptive(a) => {
                 let rigid = ContinuousPlant::new(&cfg.rigid, cfg.actuator.tau, 0.0, None);
-                (
-                    None,
-                    Some(AdaptiveNotch::new(a)?),
-                    Some(PlantStepper::new(&rigid, period, cfg.rate_substeps)?),
-                )
+                let m = PlantStepper::new(&rigid, period, cfg.rate_substeps)?;
+                observer_gain = observer_gain_for(&m.full, cfg.observer_hz, period)?;
+                (None, Some(AdaptiveNotch::new(a)?), Some(m))
             }
         };
         Ok(Self {
@@ -145,6 +171,7 @@ impl ClosedLoop {
             adaptive,
             integral: 0.0,
             u_prev: 0.0,
+            observer_gain,
         })
     }
 
@@ -213,7 +240,12 @@ impl ClosedLoop {
                 Some(f) => self.prefilter.process(f, residual),
                 None => residual,
             };
-            est.update(input);
+            // tiny inputs flushed to zero (subnormal protection, see plant::FLUSH_BELOW)
+            est.update(if input.abs() < super::plant::FLUSH_BELOW {
+                0.0
+            } else {
+                input
+            });
             let c = est.coefficients();
             notch_frequency = est.frequency();
             zt = self.notch_state[0].process(&c, zt);
@@ -248,6 +280,12 @@ impl ClosedLoop {
         self.plant.advance(applied, &self.cfg.actuator);
         if let Some(m) = &mut self.model {
             m.advance(applied, &self.cfg.actuator);
+            // x̂(n+1) = Φx̂(n) + Γu(n) + L·(θT(n) − θ̂(n)): the predictor observer
+            if residual.is_finite() {
+                for (i, l) in self.observer_gain.iter().enumerate() {
+                    m.x[THETA + i] += l * residual;
+                }
+            }
         }
         self.n += 1;
         sample
