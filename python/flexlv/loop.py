@@ -47,7 +47,8 @@ DEFAULT_LOOP = dict(
     forgetting=0.995,
     estimator_highpass_hz=20.0,
     estimator_band=(20.0, 400.0),
-    observer_hz=2.0,
+    observer_hz=0.5,
+    hold_level=1e-10,
     force_per_rad=2.0e5,
     damping=0.005,
     divergence_bound=0.1,
@@ -459,8 +460,17 @@ class PitchLoop:
 
     def critical_p0(self, p0_max: float = 200.0, rel_tol: float = 1e-9) -> float:
         """The (damped) critical follower force of the elastic model [EI/L²]: the smallest P0
-        where an open-loop elastic pole crosses into the right half plane (scan in steps of 0.5,
-        then bisection)."""
+        where an open-loop elastic pole crosses into the right half plane. For a vehicle, the
+        structural core's ``critical_force(damping=ζ)`` (first-order eigenproblem, all modes
+        monitored); for a user ``elastic`` model, a scan in steps of 0.5 and bisection."""
+        if self._elastic is None:
+            if self._ritz is None:
+                self._ritz = self.vehicle.beam.ritz(n_modes=self.n_modes)
+            zeta = None if not np.any(self.damping > 0) else np.broadcast_to(self.damping, (self.n_modes,))
+            crit = self._ritz.critical_force(
+                n_monitor=self.n_modes, damping=zeta, p0_max=p0_max, rel_tol=max(rel_tol, 1e-12)
+            )
+            return float(crit.p0)
         grid = np.arange(0.0, p0_max + 0.5, 0.5)
         prev = grid[0]
         for p in grid[1:]:
@@ -508,6 +518,7 @@ class PitchLoop:
                 f_max=max(min(DEFAULT_LOOP["estimator_band"][1], 0.45 * self.fs), float(notch_f0)),
                 estimator_highpass_hz=DEFAULT_LOOP["estimator_highpass_hz"],
                 observer_hz=DEFAULT_LOOP["observer_hz"],
+                hold_level=DEFAULT_LOOP["hold_level"],
             )
         return cfg
 

@@ -291,6 +291,28 @@ impl ClosedLoop {
         sample
     }
 
+    /// The sensed and plant values at the current time without running the controller (the
+    /// command is NaN): the last entry of a run that diverged.
+    pub fn peek(&self) -> Sample {
+        let x = &self.plant.x;
+        Sample {
+            time: self.time(),
+            delta: x[DELTA],
+            delta_cmd: f64::NAN,
+            theta: x[THETA],
+            theta_b: dot(&self.plant.c_slope, x),
+            theta_t: dot(&self.plant.c_theta, x),
+            rate_t: dot(&self.plant.c_rate, x),
+            deflection: dot(&self.plant.c_defl, x),
+            notch_frequency: match (&self.adaptive, &self.fixed) {
+                (Some(a), _) => a.frequency(),
+                (None, Some(c)) => c.frequency(self.cfg.fs),
+                _ => f64::NAN,
+            },
+            residual: f64::NAN,
+        }
+    }
+
     /// `true` while every plant state is finite and |θb| ≤ the divergence bound.
     pub fn is_bounded(&self) -> bool {
         let x = &self.plant.x;
@@ -365,7 +387,8 @@ impl LoopResponse {
 
 /// Run `n_samples` control samples from the state already set in `lp` with the pitch reference
 /// `reference` (one value per sample, or empty for zero). A run that leaves the divergence bound
-/// stops there and reports it in [`LoopResponse::diverged_at`] (the samples so far are kept).
+/// stops there and reports it in [`LoopResponse::diverged_at`] (the samples so far are kept, the
+/// last one being the state that left the bound, with a NaN command).
 pub fn run(lp: &mut ClosedLoop, n_samples: usize, reference: &[f64]) -> CoreResult<LoopResponse> {
     if !reference.is_empty() && reference.len() != n_samples {
         return Err(CoreError::InvalidInput {
@@ -397,6 +420,7 @@ pub fn run(lp: &mut ClosedLoop, n_samples: usize, reference: &[f64]) -> CoreResu
         out.push(&s);
         if !lp.is_bounded() {
             out.diverged_at = Some(lp.time());
+            out.push(&lp.peek());
             break;
         }
     }
