@@ -1,0 +1,162 @@
+"""Figures 13–16 of the paper and the loop's linear analysis, for ``flexlv paper``.
+
+:func:`figures_closed_loop` runs the default :class:`flexlv.PitchLoop` on the paper's vehicle
+(l1 = 0.2, kr = ks = 3000, IMU at 0.2·L1, ζ = 0.5 %) and writes
+
+* ``fig13_overcritical.png`` — P0 = 109.3 EI/L² (the paper's P0cr, above the damped P0cr): the
+  IMU slope and the actuator angle grow, the actuator saturates, the run diverges;
+* ``fig14_frequency_estimate.png`` — the FRLS estimate at P0 = P0cr,damped − 1;
+* ``fig15_actuator.png`` / ``fig16_imu.png`` — actuator angle and IMU bending slope with and
+  without the adaptive notch at the same P0;
+* ``fig_loop_linear_analysis.png`` — the worst closed-loop bending growth rate and its frequency
+  versus P0, with and without the notch.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from flexlv.loop import PitchLoop, bending_band
+
+__all__ = ["figures_closed_loop"]
+
+
+def figures_closed_loop(out_dir, loop: PitchLoop | None = None, t_end: float = 6.0) -> dict:
+    """Write Figs. 13–16 and the linear-analysis figure into ``out_dir``; return the summary.
+
+    Returns
+    -------
+    dict
+        ``actuator_rms_reduction_db``: 20·log10 of the RMS of the actuator deflection in the
+        bending band (:func:`flexlv.loop.bending_band`: 4th-order Butterworth high-pass at 5 Hz,
+        zero phase) over the second half of the run, without / with the adaptive notch, at
+        P0 = P0cr − 1 (damped P0cr). ``frequency_estimate_error``: |f̂_final / f_b − 1| with f_b
+        the dominant bending frequency of the eigen-analysis at that P0. Also the P0 values, the
+        onset of control–structure instability, growth rates, and the figure file names.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    loop = loop or PitchLoop()
+    pcr = loop.critical_p0()
+    pcr_undamped = PitchLoop(damping=0.0).critical_p0() if loop._elastic is None else math.nan
+    p0 = pcr - 1.0
+    ref = math.radians(0.2)
+    growth_off, fb = loop.dominant_bending(p0)
+    off = loop.simulate(p0, t_end=t_end, notch=None, reference=ref)
+    on = loop.simulate(p0, t_end=t_end, notch="adaptive", reference=ref)
+    p_over = 109.3
+    over = loop.simulate(p_over, t_end=2.0, notch=None, reference=ref)
+    files = {}
+
+    # Fig. 13: over-critical
+    fig, ax = plt.subplots(2, 1, sharex=True, figsize=(7, 6))
+    ax[0].plot(over.time, over.theta_b, lw=0.8)
+    ax[0].set_ylabel("IMU slope θb [rad]")
+    ax[0].set_title(
+        f"Fig. 13 — P0 = {p_over} EI/L² (damped P0cr = {pcr:.2f}): "
+        + (f"diverged at t = {over.diverged_at:.2f} s" if over.diverged else "bounded")
+    )
+    ax[1].plot(over.time, np.degrees(over.delta), lw=0.8)
+    ax[1].axhline(math.degrees(loop.deflection_limit), color="r", ls="--", lw=0.6)
+    ax[1].axhline(-math.degrees(loop.deflection_limit), color="r", ls="--", lw=0.6)
+    ax[1].set_ylabel("actuator δp [deg]")
+    ax[1].set_xlabel("time [s]")
+    for a in ax:
+        a.grid(True, alpha=0.3)
+    files["fig13"] = _save(fig, out / "fig13_overcritical.png")
+
+    # Fig. 14: frequency estimate
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.plot(on.time, on.frequency, lw=1.0, label="FRLS estimate")
+    ax.axhline(fb, color="k", ls="--", lw=0.8, label=f"dominant bending {fb:.2f} Hz")
+    ax.fill_between(on.time, 0.99 * fb, 1.01 * fb, color="g", alpha=0.15, label="±1 %")
+    ax.set_ylim(0.5 * fb, 1.5 * fb)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("frequency [Hz]")
+    ax.set_title(f"Fig. 14 — adaptive notch, P0 = {p0:.2f} EI/L²")
+    ax.legend()
+    ax.grid(True, alpha=0.3)
+    files["fig14"] = _save(fig, out / "fig14_frequency_estimate.png")
+
+    # Fig. 15: actuator with / without
+    fig, ax = plt.subplots(2, 1, sharex=True, figsize=(7, 6))
+    for r, lab in ((off, "without notch"), (on, "adaptive notch")):
+        ax[0].plot(r.time, np.degrees(r.delta), lw=0.7, label=lab)
+        ax[1].plot(r.time, np.degrees(bending_band(r.delta, r.fs)), lw=0.7, label=lab)
+    ax[0].set_ylabel("actuator δp [deg]")
+    ax[1].set_ylabel("bending band of δp [deg]")
+    ax[1].set_xlabel("time [s]")
+    ax[0].set_title(f"Fig. 15 — actuator, P0 = {p0:.2f} EI/L²")
+    for a in ax:
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize=8)
+    files["fig15"] = _save(fig, out / "fig15_actuator.png")
+
+    # Fig. 16: IMU slope with / without
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for r, lab in ((off, "without notch"), (on, "adaptive notch")):
+        ax.plot(r.time, bending_band(r.theta_b, r.fs), lw=0.7, label=lab)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("IMU bending slope θb [rad]")
+    ax.set_title(f"Fig. 16 — IMU bending vibration, P0 = {p0:.2f} EI/L²")
+    ax.legend()
+    ax.grid(True, alpha=0.3)
+    files["fig16"] = _save(fig, out / "fig16_imu.png")
+
+    # linear analysis versus P0
+    p0s = np.unique(np.concatenate([np.linspace(0.0, 100.0, 41), np.linspace(95.0, pcr + 1.0, 41)]))
+    la_off = loop.linear_analysis(p0s, notch=None)
+    la_on = loop.linear_analysis(p0s, notch="adaptive")
+    fig, ax = plt.subplots(2, 1, sharex=True, figsize=(7, 6))
+    la_off.plot(ax, label="without notch")
+    la_on.plot(ax, label="notch at the bending frequency")
+    ax[0].plot(p0s, la_off.structural_growth, "k:", lw=0.8, label="structure alone")
+    for a in ax:
+        a.axvline(pcr, color="r", ls="--", lw=0.6)
+    ax[0].set_ylim(-5, 5)
+    ax[0].legend(fontsize=8)
+    ax[0].set_title(f"Closed-loop eigenvalues vs P0 (damped P0cr = {pcr:.2f}, red)")
+    files["fig_loop_linear"] = _save(fig, out / "fig_loop_linear_analysis.png")
+
+    rms_off, rms_on = off.bending_rms(), on.bending_rms()
+    err = np.abs(on.frequency / fb - 1.0)
+    bad = np.nonzero(err > 0.01)[0]
+    t_1pct = 0.0 if bad.size == 0 else (float(on.time[bad[-1] + 1]) if bad[-1] + 1 < len(on.time) else math.inf)
+    return {
+        "actuator_rms_reduction_db": float(20.0 * np.log10(rms_off / rms_on)),
+        "frequency_estimate_error": float(abs(on.frequency[-1] / fb - 1.0)),
+        "loop_p0": float(p0),
+        "loop_p0_critical_damped": float(pcr),
+        "loop_p0_critical_undamped": float(pcr_undamped),
+        "loop_unstable_from_p0": float(la_off.unstable_from()),
+        "loop_unstable_with_notch_from_p0": float(la_on.unstable_from()),
+        "bending_frequency_hz": float(fb),
+        "bending_growth_without_notch": float(growth_off),
+        "bending_growth_with_notch": float(la_on.worst_growth[np.argmin(np.abs(p0s - p0))]),
+        "frequency_estimate_final_hz": float(on.frequency[-1]),
+        "frequency_within_1pct_after_s": t_1pct,
+        "actuator_bending_rms_without_rad": float(rms_off),
+        "actuator_bending_rms_with_rad": float(rms_on),
+        "overcritical_p0": p_over,
+        "overcritical_diverged_at_s": None if over.diverged_at is None else float(over.diverged_at),
+        "overcritical_actuator_saturated": bool(over.saturated),
+        "loop": repr(loop),
+        "figures": files,
+    }
+
+
+def _save(fig, path: Path) -> str:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
+    return path.name
