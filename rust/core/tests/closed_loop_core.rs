@@ -1,0 +1,278 @@
+//! The pitch loop in the core: exact discretisation, actuator limits, simulation vs linear
+//! analysis, divergence reporting, bad parameters, no allocation per step.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use flexlv_core::closed_loop::plant::ContinuousPlant;
+use flexlv_core::closed_loop::{
+    analyse, simulate, AdaptiveNotchConfig, ClosedLoop, ElasticModel, LoopConfig, NotchMode,
+};
+use flexlv_core::modes::JointedBeam;
+use flexlv_core::pitch::{Actuator, Biquad, Controller, RigidPitch};
+use flexlv_core::ritz::RitzModel;
+use flexlv_core::CoreError;
+
+struct Counting;
+// per-thread count: the test harness runs other tests (which allocate) in parallel threads
+thread_local! {
+    static ALLOCS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+static TOTAL: AtomicUsize = AtomicUsize::new(0);
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        ALLOCS.with(|c| c.set(c.get() + 1));
+        TOTAL.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        unsafe { System.dealloc(p, l) }
+    }
+}
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+const FS: f64 = 1000.0;
+
+fn elastic(p0: f64, n: usize) -> ElasticModel {
+    let beam = JointedBeam::new(0.2, 3000.0, 3000.0).unwrap();
+    let ritz = RitzModel::new(&beam, n).unwrap();
+    ElasticModel::from_ritz(&ritz, p0, &[0.005], 0.04, 1.0, 8.1997e10, 20.0, 1500.0).unwrap()
+}
+
+fn config(notch: NotchMode, rate: f64, defl: f64) -> LoopConfig {
+    let rigid = RigidPitch::default();
+    LoopConfig {
+        fs: FS,
+        rigid,
+        actuator: Actuator::new(0.005, rate, defl).unwrap(),
+        controller: Controller::pd_for_bandwidth(&rigid, 5.0, 0.7).unwrap(),
+        force_per_rad: 2.0e5,
+        rolloff: Some(Biquad::lowpass(50.0, std::f64::consts::FRAC_1_SQRT_2, FS).unwrap()),
+        notch,
+        estimator_prefilter: Some(
+            Biquad::highpass(20.0, std::f64::consts::FRAC_1_SQRT_2, FS).unwrap(),
+        ),
+        observer_hz: 0.5,
+        delay_samples: 1,
+        divergence_bound: 0.1,
+        rate_substeps: 16,
+    }
+}
+
+/// Classical RK4 on ẋ = A x + B u with `m` sub-steps: an independent integrator.
+fn rk4(p: &ContinuousPlant, x: &[f64], u: f64, t: f64, m: usize) -> Vec<f64> {
+    let n = p.dim();
+    let f = |x: &[f64]| -> Vec<f64> {
+        (0..n)
+            .map(|i| (0..n).map(|j| p.a[(i, j)] * x[j]).sum::<f64>() + p.b[i] * u)
+            .collect()
+    };
+    let h = t / m as f64;
+    let mut x = x.to_vec();
+    for _ in 0..m {
+        let k1 = f(&x);
+        let x2: Vec<f64> = x.iter().zip(&k1).map(|(a, k)| a + 0.5 * h * k).collect();
+        let k2 = f(&x2);
+        let x3: Vec<f64> = x.iter().zip(&k2).map(|(a, k)| a + 0.5 * h * k).collect();
+        let k3 = f(&x3);
+        let x4: Vec<f64> = x.iter().zip(&k3).map(|(a, k)| a + h * k).collect();
+        let k4 = f(&x4);
+        for i in 0..n {
+            x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+    }
+    x
+}
+
+#[test]
+fn zoh_step_is_exact_against_fine_rk4() {
+    let el = elastic(60.0, 3);
+    let p = ContinuousPlant::new(&RigidPitch::default(), 0.005, 2.0e5, Some(&el));
+    let step = p.zoh(1e-3).unwrap();
+    let mut x0 = vec![0.0; p.dim()];
+    x0[0] = 0.01;
+    x0[1] = 0.02;
+    x0[4] = 1e-6;
+    x0[8] = 1e-4;
+    let mut exact = vec![0.0; p.dim()];
+    step.apply(&x0, 0.03, &mut exact);
+    let reference = rk4(&p, &x0, 0.03, 1e-3, 4000);
+    for (a, b) in exact.iter().zip(&reference) {
+        assert!((a - b).abs() <= 1e-12 * (1.0 + b.abs()), "{a} vs {b}");
+    }
+    // the ramp step: δ moves by exactly r·T
+    let ramp = p.ramp(1e-3).unwrap();
+    ramp.apply(&x0, 0.5, &mut exact);
+    assert!((exact[0] - (0.01 + 0.5e-3)).abs() < 1e-15);
+}
+
+#[test]
+fn actuator_respects_rate_and_deflection_limits() {
+    let rate = 0.2;
+    let defl = 0.01;
+    let cfg = LoopConfig {
+        controller: Controller::new(50.0, 0.0, 0.0).unwrap(),
+        ..config(NotchMode::Off, rate, defl)
+    };
+    // a large reference: the command saturates at −defl, δ ramps at the rate limit
+    let reference = vec![0.1; 400];
+    let r = simulate(cfg, None, 0.4, &reference, None).unwrap();
+    for w in r.delta.windows(2) {
+        assert!((w[1] - w[0]).abs() * FS <= rate * (1.0 + 1e-9));
+    }
+    assert!(r.delta.iter().all(|d| d.abs() <= defl + 1e-15));
+    assert!(r.delta_cmd.iter().all(|d| d.abs() <= defl + 1e-15));
+    // during the ramp the deflection grows by exactly R·T per sample
+    let ramping = (r.delta[20] - r.delta[10]) / (10.0 / FS);
+    assert!((ramping.abs() - rate).abs() < 1e-9, "{ramping}");
+    assert!((r.delta[399] + defl).abs() < 1e-6);
+}
+
+#[test]
+fn simulation_follows_the_linear_analysis() {
+    // linear regime (no limits), fixed notch: the plant trajectory of the simulation equals the
+    // first block of A_cl^k ξ0 (filters start at rest, so their realisations do not matter)
+    let el = elastic(102.0, 8);
+    let cfg = config(
+        NotchMode::Fixed {
+            f0: 44.0,
+            bandwidth: 8.0,
+        },
+        f64::INFINITY,
+        f64::INFINITY,
+    );
+    let la = analyse(&cfg, Some(&el), None).unwrap();
+    let dim = la.dim;
+    let mut lp = ClosedLoop::new(cfg, Some(&el)).unwrap();
+    let eta: Vec<f64> = (0..8).map(|i| 1e-6 / (1.0 + i as f64)).collect();
+    lp.set_initial(0.01, 0.0, &eta, &[0.0; 8]).unwrap();
+    let np = lp.state().len();
+    let mut xi = vec![0.0; dim];
+    xi[..np].copy_from_slice(lp.state());
+    for k in 0..2000 {
+        lp.step(0.0);
+        let next: Vec<f64> = (0..dim)
+            .map(|i| (0..dim).map(|j| la.matrix[i * dim + j] * xi[j]).sum())
+            .collect();
+        xi = next;
+        if k % 97 == 0 {
+            for (a, b) in lp.state().iter().zip(&xi[..np]) {
+                assert!(
+                    (a - b).abs() <= 1e-9 * (1e-6 + b.abs()),
+                    "step {k}: {a} vs {b}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn no_notch_loop_is_unstable_near_pcr_and_the_notch_stabilises_it() {
+    let el = elastic(102.0, 8);
+    let off = analyse(&config(NotchMode::Off, 1.0, 1.0), Some(&el), None).unwrap();
+    let (g_off, f_off) = off.worst(30.0).unwrap();
+    assert!(g_off > 0.5 && (f_off - 44.0).abs() < 1.0, "{g_off} {f_off}");
+    let fixed = NotchMode::Fixed {
+        f0: f_off,
+        bandwidth: 8.0,
+    };
+    let on = analyse(&config(fixed, 1.0, 1.0), Some(&el), None).unwrap();
+    assert!(on.spectral_radius() < 1.0);
+}
+
+#[test]
+fn overcritical_run_reports_divergence() {
+    let el = elastic(109.3, 8);
+    let reference = vec![0.0035; 3000];
+    let r = simulate(
+        config(NotchMode::Off, 0.349, 0.0873),
+        Some(&el),
+        3.0,
+        &reference,
+        None,
+    )
+    .unwrap();
+    let t = r.diverged_at.expect("over-critical run must diverge");
+    assert!(t < 3.0);
+    let last = *r.theta_b.last().unwrap();
+    assert!(last.abs() > 0.1 && last.is_finite());
+    assert!(r.delta_cmd.last().unwrap().is_nan());
+    assert!(r.time.iter().all(|v| v.is_finite()));
+}
+
+#[test]
+fn bad_parameters_are_typed_errors() {
+    let name = |e: CoreError| match e {
+        CoreError::InvalidParameter { name, .. } | CoreError::InvalidInput { name, .. } => name,
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(name(Actuator::new(-0.01, 1.0, 1.0).unwrap_err()), "tau");
+    assert_eq!(
+        name(Actuator::new(0.01, 0.0, 1.0).unwrap_err()),
+        "rate_limit"
+    );
+    assert_eq!(
+        name(Actuator::new(0.01, 1.0, 0.0).unwrap_err()),
+        "deflection_limit"
+    );
+    let mut cfg = config(NotchMode::Off, 1.0, 1.0);
+    cfg.fs = 0.0;
+    assert_eq!(name(ClosedLoop::new(cfg, None).unwrap_err()), "fs");
+    let mut cfg = config(NotchMode::Off, 1.0, 1.0);
+    cfg.actuator.tau = -1.0;
+    assert_eq!(name(analyse(&cfg, None, None).unwrap_err()), "tau");
+    let mut cfg = config(NotchMode::Off, 1.0, 1.0);
+    cfg.delay_samples = 3;
+    assert_eq!(
+        name(ClosedLoop::new(cfg, None).unwrap_err()),
+        "delay_samples"
+    );
+    let cfg = config(NotchMode::Off, 1.0, 1.0);
+    assert_eq!(
+        name(simulate(cfg, None, 0.0, &[], None).unwrap_err()),
+        "t_end"
+    );
+    assert_eq!(
+        name(simulate(cfg, None, 1.0, &[f64::NAN; 1000], None).unwrap_err()),
+        "reference"
+    );
+    assert!(ElasticModel::new(
+        2,
+        vec![0.0; 3],
+        vec![0.0; 4],
+        vec![0.0; 2],
+        vec![0.0; 2],
+        vec![0.0; 2]
+    )
+    .is_err());
+    assert!(ElasticModel::new(
+        1,
+        vec![f64::NAN],
+        vec![0.0],
+        vec![0.0],
+        vec![0.0],
+        vec![0.0]
+    )
+    .is_err());
+}
+
+#[test]
+fn a_loop_step_does_not_allocate() {
+    let el = elastic(102.0, 8);
+    let adaptive = NotchMode::Adaptive(AdaptiveNotchConfig {
+        f_min: 20.0,
+        f_max: 400.0,
+        ..AdaptiveNotchConfig::new(FS, 57.0, 8.0)
+    });
+    let mut lp = ClosedLoop::new(config(adaptive, 0.349, 0.0873), Some(&el)).unwrap();
+    lp.step(0.0035);
+    let before = ALLOCS.with(|c| c.get());
+    let mut acc = 0.0;
+    for _ in 0..5000 {
+        acc += lp.step(0.0035).delta; // includes rate-limited steps at the start
+    }
+    assert_eq!(ALLOCS.with(|c| c.get()), before);
+    assert!(TOTAL.load(Ordering::Relaxed) > 0); // the allocator is live
+    assert!(acc.is_finite());
+}
