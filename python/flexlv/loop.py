@@ -27,7 +27,6 @@ __all__ = [
     "LoopResponse",
     "LinearAnalysis",
     "DEFAULT_LOOP",
-    "PaperVehicle",
     "bending_band",
 ]
 
@@ -251,24 +250,9 @@ class LinearAnalysis:
         return axes
 
 
-@dataclass(frozen=True)
-class PaperVehicle:
-    """The paper's vehicle (§4.2) as the loop needs it: L1 = 4 m, L2 = 16 m, EI = 8.1997e10 N·m²,
-    kr = 3000·EI/L, ks = 3000·EI/L³, and a mass per unit length of 1500 kg/m (30 t; the paper gives
-    none). Used when no ``flexlv.Vehicle`` is passed."""
-
-    ei: float = 8.1997e10
-    length: float = 20.0
-    mass_per_length: float = 1500.0
-    l1: float = 0.2
-    kr: float = 3000.0
-    ks: float = 3000.0
-
-    @property
-    def beam(self):
-        from flexlv.structure import JointedBeam
-
-        return JointedBeam(l1=self.l1, kr=self.kr, ks=self.ks)
+def _ritz_of(vehicle, n_modes: int):
+    model = getattr(vehicle, "model", None)
+    return model(n_modes) if callable(model) else vehicle.beam.ritz(n_modes=n_modes)
 
 
 def _elastic_from_ritz(model, vehicle, p0: float, zeta, x_imu: float, x_force: float) -> ElasticModel:
@@ -300,14 +284,15 @@ class PitchLoop:
     ----------
     vehicle
         The dimensional vehicle (``ei``, ``length``, ``mass_per_length`` and its non-dimensional
-        ``beam``), e.g. ``flexlv.Vehicle.paper_example()``; default: :class:`PaperVehicle`.
+        ``beam``); default ``flexlv.Vehicle.paper_example()`` (1500 kg/m).
     n_modes : int
         Elastic modes of the Ritz model (8, as the paper).
     damping : float or array
         Modal damping ratios ζᵢ (default 0.005). Damping lowers the critical force (destabilisation
         paradox): use :meth:`critical_p0`.
     x_imu, x_force : float
-        Non-dimensional IMU and control-force positions from the nose (default: 0.2·l1 and the tail).
+        Non-dimensional IMU and control-force positions from the nose (default: the vehicle's,
+        i.e. 0.2·L1 and the tail).
     fs : float
         Control rate [Hz].
     bandwidth, bandwidth_damping : float
@@ -341,7 +326,7 @@ class PitchLoop:
         n_modes: int = 8,
         damping=None,
         x_imu: float | None = None,
-        x_force: float = 1.0,
+        x_force: float | None = None,
         fs: float | None = None,
         bandwidth: float | None = None,
         bandwidth_damping: float | None = None,
@@ -364,7 +349,9 @@ class PitchLoop:
     ):
         d = DEFAULT_LOOP
         if vehicle is None and elastic is None:
-            vehicle = PaperVehicle()
+            from flexlv.vehicle import Vehicle
+
+            vehicle = Vehicle.paper_example()
         self.vehicle = vehicle
         if not (isinstance(n_modes, (int, np.integer)) and 1 <= n_modes <= 40):
             raise ValueError(f"n_modes = {n_modes!r} is out of range; allowed: integer 1 <= n_modes <= 40")
@@ -372,8 +359,12 @@ class PitchLoop:
         self.damping = np.asarray(d["damping"] if damping is None else damping, dtype=float)
         if not np.all(np.isfinite(self.damping)) or np.any(self.damping < 0):
             raise ValueError(f"damping = {damping!r} is out of range; allowed: finite ζ >= 0")
-        l1 = getattr(getattr(vehicle, "beam", None), "l1", 0.2)
-        self.x_imu = float(0.2 * l1 if x_imu is None else x_imu)
+        length = float(getattr(vehicle, "length", 20.0))
+        if x_imu is None:
+            x_imu = getattr(vehicle, "x_imu", 0.2 * 0.2 * length) / length
+        if x_force is None:
+            x_force = getattr(vehicle, "x_force", length) / length
+        self.x_imu = float(x_imu)
         self.x_force = float(x_force)
         for name, v in (("x_imu", self.x_imu), ("x_force", self.x_force)):
             if not (0.0 <= v <= 1.0):
@@ -433,7 +424,7 @@ class PitchLoop:
         if self._elastic is not None:
             return self._elastic(p0)
         if self._ritz is None:
-            self._ritz = self.vehicle.beam.ritz(n_modes=self.n_modes)
+            self._ritz = _ritz_of(self.vehicle, self.n_modes)
         return _elastic_from_ritz(self._ritz, self.vehicle, p0, self.damping, self.x_imu, self.x_force)
 
     def _min_frequency(self) -> float:
@@ -465,7 +456,7 @@ class PitchLoop:
         monitored); for a user ``elastic`` model, a scan in steps of 0.5 and bisection."""
         if self._elastic is None:
             if self._ritz is None:
-                self._ritz = self.vehicle.beam.ritz(n_modes=self.n_modes)
+                self._ritz = _ritz_of(self.vehicle, self.n_modes)
             zeta = None if not np.any(self.damping > 0) else np.broadcast_to(self.damping, (self.n_modes,))
             crit = self._ritz.critical_force(
                 n_monitor=self.n_modes, damping=zeta, p0_max=p0_max, rel_tol=max(rel_tol, 1e-12)
@@ -608,7 +599,8 @@ class PitchLoop:
         if notch is not None:
             f = float(notch_frequency) if notch_frequency is not None else self.bending_frequency(p0)
         out = _core.loop_analyse(self.config(notch, f), em.args(), f)
-        out["s"] = np.log(out["z"].astype(complex)) * self.fs
+        with np.errstate(divide="ignore", invalid="ignore"):  # z = 0 (a pure delay) -> s = -inf
+            out["s"] = np.log(out["z"].astype(complex)) * self.fs
         return out
 
     def linear_analysis(self, p0s, notch: str | None = None, min_frequency: float | None = None) -> LinearAnalysis:

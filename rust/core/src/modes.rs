@@ -39,8 +39,14 @@ type M4 = SMatrix<f64, 4, 4>;
 pub const MAX_MODES: usize = 100;
 /// Joint stiffness range accepted (non-dimensional kr·L/EI and ks·L³/EI).
 pub const MAX_STIFFNESS: f64 = 1e12;
-/// Smallest λ at which roots are searched; an elastic root below it would need kr or ks ≲ 1e-12.
-const LAMBDA_FLOOR: f64 = 1e-3;
+/// Smallest joint stiffness accepted.
+pub const MIN_STIFFNESS: f64 = 1e-6;
+/// Roots are searched above λ_floor = FLOOR_NU / min(l1, l2): below a member frequency parameter
+/// ν = λℓ ≈ 1e-4 the two rigid-body eigenvalues (≈ −ν⁴/12 of the scaled dynamic stiffness)
+/// drown in round-off and the count is no longer trustworthy. With kr, ks ≥ 1e-6 the lowest
+/// elastic root is ≳ 0.04 ((4·ks)^(1/4)), well above the floor for 0.05 ≤ l1 ≤ 0.95; elsewhere
+/// a root below the floor is reported as an error, never skipped.
+const FLOOR_NU: f64 = 1e-3;
 
 /// The non-dimensional jointed free–free beam: joint at `l1`, rotational spring `kr`, shear
 /// spring `ks` (paper Eq. 6: kr̄ = kr·L/EI, ks̄ = ks·L³/EI).
@@ -73,12 +79,12 @@ impl JointedBeam {
     /// Validates and builds the beam.
     ///
     /// # Errors
-    /// [`CoreError::InvalidParameter`] when `l1 ∉ (0, 1)` or `kr`, `ks ∉ (0, 1e12]`, or any is
+    /// [`CoreError::InvalidParameter`] when `l1 ∉ (0, 1)` or `kr`, `ks ∉ [1e-6, 1e12]`, or any is
     /// not finite.
     pub fn new(l1: f64, kr: f64, ks: f64) -> CoreResult<Self> {
         check_open("l1", l1, 0.0, 1.0, "0 < l1 < 1")?;
-        check_stiffness("kr", kr, "0 < kr <= 1e12")?;
-        check_stiffness("ks", ks, "0 < ks <= 1e12")?;
+        check_stiffness("kr", kr, "1e-6 <= kr <= 1e12")?;
+        check_stiffness("ks", ks, "1e-6 <= ks <= 1e12")?;
         Ok(Self { l1, kr, ks })
     }
 
@@ -150,19 +156,7 @@ impl JointedBeam {
         // DOFs scaled as (w, θ/λ) and the whole matrix divided by λ³: springs become κ.
         let kappa_s = self.ks / (lam * lam * lam);
         let kappa_r = self.kr / lam;
-        for (p, q, kap) in [(2usize, 4usize, kappa_s), (3, 5, kappa_r)] {
-            k[(p, p)] += kap;
-            k[(q, q)] += kap;
-            k[(p, q)] -= kap;
-            k[(q, p)] -= kap;
-        }
-        let k = (k + k.transpose()) * 0.5;
-        let eig = k
-            .try_symmetric_eigen(1e-15, 10_000)
-            .ok_or(CoreError::NoConvergence {
-                what: "Wittrick-Williams dynamic-stiffness eigenvalues",
-            })?;
-        let negative = eig.eigenvalues.iter().filter(|&&e| e < 0.0).count();
+        let negative = spring_assembly_negative_count(k, [(2, 4, kappa_s), (3, 5, kappa_r)])?;
         let total = clamped_count(lam * l1) + clamped_count(lam * l2) + negative;
         // two rigid-body modes (λ = 0) are always below any λ > 0
         Ok(total.saturating_sub(2))
@@ -175,7 +169,7 @@ impl JointedBeam {
     /// [`CoreError::NoConvergence`].
     pub fn roots(&self, n: usize) -> CoreResult<Vec<f64>> {
         check_count(n)?;
-        let lo = LAMBDA_FLOOR;
+        let lo = (FLOOR_NU / self.l1.min(self.l2())).max(FLOOR_NU);
         if self.count_below(lo)? != 0 {
             return Err(CoreError::NoConvergence {
                 what: "root isolation (an elastic root lies below the search floor)",
@@ -197,7 +191,13 @@ impl JointedBeam {
             }
         }
         let mut out = Vec::with_capacity(n + 2);
-        self.isolate(lo, 0, hi, c_hi, n, &mut out, 0)?;
+        // Fast path: sign changes of the determinant on a grid. If there are as many as the
+        // count proves roots, every cell holds exactly one simple root (a cell with r roots
+        // changes sign iff r is odd, so Σ[rᵢ odd] = Σ rᵢ forces every rᵢ ≤ 1).
+        if !self.grid_isolate(lo, hi, c_hi, &mut out)? {
+            out.clear();
+            self.isolate(lo, 0, hi, c_hi, n, &mut out, 0)?;
+        }
         out.truncate(n);
         if out.len() != n {
             return Err(CoreError::NoConvergence {
@@ -205,6 +205,38 @@ impl JointedBeam {
             });
         }
         Ok(out)
+    }
+
+    /// Grid scan of the determinant (cell width π/8 in λ); `Ok(false)` when the sign changes do
+    /// not account for all `total` roots below `hi` (then the caller isolates by counts).
+    fn grid_isolate(&self, lo: f64, hi: f64, total: usize, out: &mut Vec<f64>) -> CoreResult<bool> {
+        let cells = ((hi - lo) / (PI / 8.0)).ceil() as usize;
+        let h = (hi - lo) / cells as f64;
+        let mut a = lo;
+        let mut fa = self.determinant(a);
+        let mut brackets: Vec<(f64, f64, f64, f64)> = Vec::with_capacity(total + 1);
+        for j in 1..=cells {
+            let b = if j == cells { hi } else { lo + j as f64 * h };
+            let fb = self.determinant(b);
+            if fa == 0.0 || fb == 0.0 {
+                return Ok(false);
+            }
+            if fa.signum() != fb.signum() {
+                brackets.push((a, b, fa, fb));
+                if brackets.len() > total {
+                    return Ok(false);
+                }
+            }
+            a = b;
+            fa = fb;
+        }
+        if brackets.len() != total {
+            return Ok(false);
+        }
+        for (a, b, fa, fb) in brackets {
+            out.push(brent(|x| self.determinant(x), a, b, fa, fb)?);
+        }
+        Ok(true)
     }
 
     /// Recursively splits `[a, b]` (with counts `ca`, `cb`) until each piece holds one root.
@@ -282,13 +314,17 @@ impl JointedBeam {
             order.sort_by(|&p, &q| svd.singular_values[p].total_cmp(&svd.singular_values[q]));
             let mut group: Vec<V8> = (0..mult).map(|r| v_t.row(order[r]).transpose()).collect();
             // M-orthonormalise (Gram–Schmidt in the mass inner product)
+            let rules = [
+                segment_rule(self.l1, lam[i]),
+                segment_rule(self.l2(), lam[i]),
+            ];
             for r in 0..mult {
                 for s in 0..r {
-                    let p = self.mass_inner(lam[i], &group[r], &group[s]);
+                    let p = self.mass_inner(lam[i], &rules, &group[r], &group[s]);
                     let gs = group[s];
                     group[r] -= gs * p;
                 }
-                let nrm = self.mass_inner(lam[i], &group[r], &group[r]).sqrt();
+                let nrm = self.mass_inner(lam[i], &rules, &group[r], &group[r]).sqrt();
                 if !(nrm.is_finite() && nrm > 0.0) {
                     return Err(CoreError::NoConvergence {
                         what: "mode normalisation",
@@ -312,12 +348,13 @@ impl JointedBeam {
         Ok(set)
     }
 
-    /// ∫ φ_u φ_v dx over both segments for coefficient vectors u, v at root λ.
-    fn mass_inner(&self, lam: f64, u: &V8, v: &V8) -> f64 {
+    /// ∫ φ_u φ_v dx over both segments for coefficient vectors u, v at root λ, with the
+    /// quadrature rules of the two segments.
+    fn mass_inner(&self, lam: f64, rules: &[Vec<(f64, f64)>; 2], u: &V8, v: &V8) -> f64 {
         let mut acc = 0.0;
-        for (seg, len, off) in [(0usize, self.l1, 0usize), (1, self.l2(), 4)] {
-            let _ = seg;
-            for (s, w) in segment_rule(len, lam) {
+        for (seg, len) in [(0usize, self.l1), (1, self.l2())] {
+            let off = 4 * seg;
+            for &(s, w) in &rules[seg] {
                 let b = basis(lam, len, s, 0);
                 let fu: f64 = (0..4).map(|j| b[j] * u[off + j]).sum();
                 let fv: f64 = (0..4).map(|j| b[j] * v[off + j]).sum();
@@ -402,6 +439,27 @@ impl ModeSet {
             * lam.powi(deriv as i32)
     }
 
+    /// (φ, φ′, φ″) of mode `i` on segment `seg` at local `s`, sharing one evaluation of the
+    /// basis (used by the Ritz quadrature).
+    #[inline]
+    pub(crate) fn segment_values012(&self, i: usize, seg: usize, s: f64) -> [f64; 3] {
+        let lam = self.lam[i];
+        let c = &self.coef[i];
+        let (len, off) = if seg == 0 {
+            (self.l1, 0)
+        } else {
+            (1.0 - self.l1, 4)
+        };
+        let (sn, cs) = (lam * s).sin_cos();
+        let e0 = (-lam * s).exp();
+        let e1 = (-lam * (len - s)).exp();
+        let (a, b, cc, d) = (c[off], c[off + 1], c[off + 2], c[off + 3]);
+        let v0 = a * sn + b * cs + cc * e0 + d * e1;
+        let v1 = a * cs - b * sn - cc * e0 + d * e1;
+        let v2 = -a * sn - b * cs + cc * e0 + d * e1;
+        [v0, v1 * lam, v2 * lam * lam]
+    }
+
     /// Sign convention: the larger in magnitude of φ(0) and φ(1) is positive.
     fn fix_signs(&mut self) {
         for i in 0..self.len() {
@@ -442,7 +500,7 @@ pub fn check_count(n: usize) -> CoreResult<usize> {
 }
 
 fn check_stiffness(name: &'static str, v: f64, allowed: &'static str) -> CoreResult<f64> {
-    if v.is_finite() && v > 0.0 && v <= MAX_STIFFNESS {
+    if v.is_finite() && (MIN_STIFFNESS..=MAX_STIFFNESS).contains(&v) {
         Ok(v)
     } else {
         Err(CoreError::InvalidParameter {
@@ -451,6 +509,74 @@ fn check_stiffness(name: &'static str, v: f64, allowed: &'static str) -> CoreRes
             value: v,
         })
     }
+}
+
+/// Springs stiffer than this (scaled κ) are condensed first in the inertia count.
+const STIFF_SPRING: f64 = 1e2;
+
+/// Negative eigenvalue count of `members + springs`, each spring `(p, q, κ)` adding
+/// κ·(u_p − u_q)². A stiff spring's κ would swamp the O(1) entries (round-off ε·κ in every
+/// eigenvalue), so its DOF pair is rewritten as mean m = (u_p + u_q)/2 and difference
+/// d = u_p − u_q (a congruence: inertia unchanged) and d is condensed first — Haynsworth:
+/// In(K) = In(K_dd) + In(K_rr − K_rd K_dd⁻¹ K_dr), with K_dd ≈ κ positive definite.
+fn spring_assembly_negative_count(
+    members: M8,
+    springs: [(usize, usize, f64); 2],
+) -> CoreResult<usize> {
+    let mut t = M8::identity();
+    let mut k = members;
+    let mut stiff: Vec<usize> = Vec::with_capacity(2);
+    for &(p, q, kap) in &springs {
+        if kap > STIFF_SPRING {
+            // u_p = m + d/2, u_q = m − d/2 with m stored at p and d at q
+            t[(p, p)] = 1.0;
+            t[(p, q)] = 0.5;
+            t[(q, p)] = 1.0;
+            t[(q, q)] = -0.5;
+            stiff.push(q);
+        } else {
+            k[(p, p)] += kap;
+            k[(q, q)] += kap;
+            k[(p, q)] -= kap;
+            k[(q, p)] -= kap;
+        }
+    }
+    let mut kt = t.transpose() * k * t;
+    for &(_, q, kap) in &springs {
+        if kap > STIFF_SPRING {
+            kt[(q, q)] += kap;
+        }
+    }
+    let kt = (kt + kt.transpose()) * 0.5;
+    let fail = CoreError::NoConvergence {
+        what: "Wittrick-Williams dynamic-stiffness eigenvalues",
+    };
+    if stiff.is_empty() {
+        let eig = kt.try_symmetric_eigen(1e-15, 10_000).ok_or(fail)?;
+        return Ok(eig.eigenvalues.iter().filter(|&&e| e < 0.0).count());
+    }
+    let rest: Vec<usize> = (0..8).filter(|i| !stiff.contains(i)).collect();
+    let kdd = nalgebra::DMatrix::from_fn(stiff.len(), stiff.len(), |i, j| kt[(stiff[i], stiff[j])]);
+    let krd = nalgebra::DMatrix::from_fn(rest.len(), stiff.len(), |i, j| kt[(rest[i], stiff[j])]);
+    let krr = nalgebra::DMatrix::from_fn(rest.len(), rest.len(), |i, j| kt[(rest[i], rest[j])]);
+    let kdd_inv = kdd.clone().try_inverse().ok_or(fail.clone())?;
+    let schur = &krr - &krd * kdd_inv * krd.transpose();
+    let schur = (&schur + schur.transpose()) * 0.5;
+    let n_dd = kdd
+        .try_symmetric_eigen(1e-15, 10_000)
+        .ok_or(fail.clone())?
+        .eigenvalues
+        .iter()
+        .filter(|&&e| e < 0.0)
+        .count();
+    let n_rr = schur
+        .try_symmetric_eigen(1e-15, 10_000)
+        .ok_or(fail)?
+        .eigenvalues
+        .iter()
+        .filter(|&&e| e < 0.0)
+        .count();
+    Ok(n_dd + n_rr)
 }
 
 /// Number of clamped–clamped frequencies of a uniform member below ν = λℓ (roots of

@@ -1,7 +1,7 @@
 //! Configuration of the pitch loop.
 
-use super::notch_wip::AdaptiveNotchConfig;
 use crate::error::{check_open, CoreError, CoreResult};
+use crate::notch::AdaptiveNotchConfig;
 use crate::pitch::{Actuator, Biquad, Controller, RigidPitch};
 
 /// Which notch sits in the feedback path (both channels, θT and θ̇T, after the roll-off filter).
@@ -117,7 +117,7 @@ impl LoopConfig {
         match self.notch {
             NotchMode::Off => {}
             NotchMode::Fixed { f0, bandwidth } => {
-                super::notch_wip::NotchCoefficients::new(f0, bandwidth, self.fs)?;
+                crate::notch::NotchCoefficients::new(f0, bandwidth, self.fs)?;
             }
             NotchMode::Adaptive(cfg) => {
                 if (cfg.fs - self.fs).abs() > 1e-9 * self.fs {
@@ -127,7 +127,7 @@ impl LoopConfig {
                         value: cfg.fs,
                     });
                 }
-                super::notch_wip::AdaptiveNotch::new(cfg)?;
+                crate::notch::AdaptiveNotch::new(cfg)?;
             }
         }
         Ok(())

@@ -13,9 +13,9 @@ use faer::Mat;
 
 use super::config::{LoopConfig, NotchMode};
 use super::elastic::ElasticModel;
-use super::notch_wip::NotchCoefficients;
 use super::plant::ContinuousPlant;
 use crate::error::{CoreError, CoreResult};
+use crate::notch::NotchCoefficients;
 use crate::pitch::Biquad;
 
 /// A SISO discrete state space (row-major A).

@@ -20,12 +20,11 @@
 mod config;
 mod elastic;
 mod linear;
-mod notch_wip;
 pub mod plant;
 mod sim;
 
+pub use crate::notch::AdaptiveNotchConfig;
 pub use config::{LoopConfig, NotchMode};
 pub use elastic::ElasticModel;
 pub use linear::{analyse, LinearAnalysis};
-pub use notch_wip::AdaptiveNotchConfig;
 pub use sim::{run, simulate, ClosedLoop, LoopResponse, Sample};

@@ -2,9 +2,9 @@
 
 use super::config::{LoopConfig, NotchMode};
 use super::elastic::ElasticModel;
-use super::notch_wip::{AdaptiveNotch, NotchCoefficients, NotchState};
 use super::plant::{dot, ContinuousPlant, DiscreteStep, DELTA, THETA};
 use crate::error::{CoreError, CoreResult};
+use crate::notch::{AdaptiveNotch, NotchCoefficients, NotchState};
 use crate::pitch::{Actuator, BiquadState};
 
 /// The plant (or the onboard rigid model) with its exact steps and the actuator logic.
