@@ -41,3 +41,10 @@ from flexlv.response_figures import figures_time_response
 __all__ += ["DampingParadox", "destabilisation_paradox", "figures_time_response"]
 
 __all__ += ["StabilityMap", "MapConvergence", "stability_map", "frequency_sweep"]
+
+from flexlv.pitch import RigidPitch  # issue 6: pitch loop
+from flexlv.loop import ElasticModel, LinearAnalysis, LoopResponse, PitchLoop
+from flexlv.loop_figures import figures_closed_loop
+
+__all__ += ["RigidPitch", "ElasticModel", "LinearAnalysis", "LoopResponse", "PitchLoop"]
+__all__ += ["figures_closed_loop"]

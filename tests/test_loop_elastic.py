@@ -1,0 +1,51 @@
+"""The loop's dimensional elastic model against the time response of issue 5 (flexlv.Vehicle),
+an independent implementation (Ritz model in non-dimensional time, Newmark/RK4 integrators)."""
+
+import numpy as np
+import pytest
+
+import flexlv
+
+
+@pytest.fixture(scope="module")
+def vehicle():
+    return flexlv.Vehicle.paper_example()
+
+
+@pytest.mark.parametrize("p0", [50.0, 100.0])
+def test_free_bending_response_matches_vehicle_rk4(vehicle, p0):
+    """Controller off (kp = kd = 0): the loop's plant is the free elastic vehicle. Its exact
+    zero-order-hold step is the limit of issue 5's RK4 as dt → 0 (4th-order convergence)."""
+    loop = flexlv.PitchLoop(vehicle, kp=0.0, kd=0.0, damping=0.005)
+    q0 = np.zeros(8)
+    q0[0], q0[1] = 1e-5, -4e-6
+    r = loop.simulate(p0, t_end=0.5, notch=None, reference=0.0, initial=(0.0, 0.0, q0, np.zeros(8)))
+    errors = []
+    for dt, stride in ((1e-5, 100), (5e-6, 200)):
+        t = np.arange(0, int(round(0.5 / dt)) + 1) * dt
+        ref = vehicle.forced_response(
+            p0=p0 * vehicle.force_scale, t=t, method="rk4", damping=0.005, initial=(q0, np.zeros(8))
+        )
+        slope = ref.slope[::stride][: len(r.time)]
+        defl = ref.displacement[::stride][: len(r.time)]
+        errors.append(np.max(np.abs(r.theta_b - slope)) / np.max(np.abs(slope)))
+        np.testing.assert_allclose(r.deflection, defl, atol=2e-6 * np.max(np.abs(defl)))
+    assert errors[1] < 2e-7
+    assert errors[0] / errors[1] > 10.0  # RK4's error shrinks like dt^4 towards the exact step
+
+
+def test_force_vector_matches_vehicle_static_deflection(vehicle):
+    loop = flexlv.PitchLoop(vehicle)
+    for p0 in (0.0, 80.0):
+        em = loop.elastic_model(p0)
+        y_loop = em.deflection @ np.linalg.solve(em.k, em.b * 1000.0)
+        y_vehicle = vehicle.static_deflection(1000.0, p0=p0 * vehicle.force_scale)
+        assert y_loop == pytest.approx(y_vehicle, rel=1e-10)
+
+
+def test_loop_uses_the_vehicle_geometry(vehicle):
+    loop = flexlv.PitchLoop(vehicle)
+    assert loop.x_imu == pytest.approx(vehicle.x_imu / vehicle.length)
+    assert loop.x_force == pytest.approx(1.0)
+    # the default rigid set is derived from the vehicle's mass (30 t)
+    assert loop.rigid == flexlv.RigidPitch.representative(vehicle.mass_per_length, vehicle.length)
