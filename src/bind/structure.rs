@@ -19,6 +19,18 @@ fn to_c(v: Vec<flexlv_core::faer::c64>) -> Vec<Complex64> {
     v.into_iter().map(|z| Complex64::new(z.re, z.im)).collect()
 }
 
+fn check_lam(lam: f64) -> Result<f64, CoreError> {
+    if lam.is_finite() && lam > 0.0 {
+        Ok(lam)
+    } else {
+        Err(CoreError::InvalidParameter {
+            name: "lam",
+            allowed: "finite, lam > 0",
+            value: lam,
+        })
+    }
+}
+
 /// Non-dimensional jointed free–free beam (L = EI = m = 1).
 #[pyclass(name = "JointedBeam", module = "flexlv._core", frozen)]
 pub struct PyJointedBeam {
@@ -53,27 +65,11 @@ impl PyJointedBeam {
     }
     /// Wittrick–Williams count of elastic roots below `lam`.
     fn count_below(&self, lam: f64) -> PyCoreResult<usize> {
-        if !(lam.is_finite() && lam > 0.0) {
-            return Err(CoreError::InvalidParameter {
-                name: "lam",
-                allowed: "finite, lam > 0",
-                value: lam,
-            }
-            .into());
-        }
-        Ok(self.inner.count_below(lam)?)
+        Ok(self.inner.count_below(check_lam(lam)?)?)
     }
     /// Determinant of the scaled characteristic matrix at `lam`.
     fn determinant(&self, lam: f64) -> PyCoreResult<f64> {
-        if !(lam.is_finite() && lam > 0.0) {
-            return Err(CoreError::InvalidParameter {
-                name: "lam",
-                allowed: "finite, lam > 0",
-                value: lam,
-            }
-            .into());
-        }
-        Ok(self.inner.determinant(lam))
+        Ok(self.inner.determinant(check_lam(lam)?))
     }
     /// The first `n` mass-normalised elastic modes.
     fn modes(&self, py: Python<'_>, n: usize) -> PyCoreResult<PyModeSet> {
