@@ -11,6 +11,7 @@ notch, linear actuator): both compute the same samples.
 from __future__ import annotations
 
 import math
+import os
 import statistics
 import time
 
@@ -90,13 +91,16 @@ def numpy_loop(loop: flexlv.PitchLoop, p0: float, t_end: float, notch: str, f0: 
     return out
 
 
-def median_time(fn, repeats: int) -> float:
-    times = []
+def median_time(fn, repeats: int) -> tuple[float, float]:
+    """Median wall time and median thread-CPU time (the machine is shared: CPU time is what the
+    code costs, wall time what a user sees under the current load)."""
+    wall, cpu = [], []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
+        wall.append(time.perf_counter() - t0)
+        cpu.append(time.thread_time() - c0)
+    return statistics.median(wall), statistics.median(cpu)
 
 
 def main():
@@ -113,12 +117,14 @@ def main():
     default = flexlv.PitchLoop()
     t_fl, t_np = 20.0, 2.0
     default.simulate(p0, t_end=0.1, notch="adaptive", reference=ref)  # warm the model cache
-    fl = median_time(lambda: default.simulate(p0, t_end=t_fl, notch="adaptive", reference=ref), 7)
-    npy = median_time(lambda: numpy_loop(loop, p0, t_np, "adaptive", 1.3 * fb, ref), 3)
-    rate_fl, rate_np = t_fl / fl, t_np / npy
-    print(f"flexlv  : {rate_fl:10.0f} simulated s per wall s (median of 7 runs of {t_fl:g} s; target >= 1000)")
-    print(f"numpy   : {rate_np:10.2f} simulated s per wall s (median of 3 runs of {t_np:g} s)")
-    print(f"ratio   : {rate_fl / rate_np:10.0f}x")
+    fl, fl_cpu = median_time(lambda: default.simulate(p0, t_end=t_fl, notch="adaptive", reference=ref), 7)
+    npy, np_cpu = median_time(lambda: numpy_loop(loop, p0, t_np, "adaptive", 1.3 * fb, ref), 3)
+    print(f"load average: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
+    print(f"flexlv  : {t_fl / fl:10.0f} simulated s per wall s, {t_fl / fl_cpu:10.0f} per CPU s "
+          f"(median of 7 runs of {t_fl:g} s, whole PitchLoop.simulate; target >= 1000)")
+    print(f"numpy   : {t_np / npy:10.2f} simulated s per wall s, {t_np / np_cpu:10.2f} per CPU s "
+          f"(median of 3 runs of {t_np:g} s)")
+    print(f"ratio   : {(t_fl / fl) / (t_np / npy):10.0f}x wall, {(t_fl / fl_cpu) / (t_np / np_cpu):10.0f}x CPU")
 
 
 if __name__ == "__main__":

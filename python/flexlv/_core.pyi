@@ -200,3 +200,25 @@ class ModalStepper:
     def n(self) -> int: ...
     @property
     def method(self) -> str: ...
+
+# --- pitch loop (issue 6: src/bind/closed_loop.rs) ----------------------------------------------
+def loop_simulate(
+    config: dict,
+    elastic: tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]] | None,
+    t_end: float,
+    reference: NDArray[np.float64] | None = None,
+    initial: tuple[float, float, NDArray[np.float64], NDArray[np.float64]] | None = None,
+) -> dict:
+    """Arrays time, delta, delta_cmd, theta, theta_b, theta_t, rate_t, deflection,
+    notch_frequency, residual (one per sample) and diverged_at (float | None)."""
+
+def loop_analyse(
+    config: dict,
+    elastic: tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]] | None,
+    notch_frequency: float | None = None,
+) -> dict:
+    """z (complex eigenvalues), growth (1/s), frequency (Hz), matrix (closed-loop, dim x dim)."""
+
+def rigid_from_flight(flight: dict) -> tuple[list[float], list[float]]: ...
+def rigid_state_space(a: list[float], b: list[float]) -> tuple[list[list[float]], list[float]]: ...
+def lowpass_coefficients(fc: float, zeta: float, fs: float, highpass: bool = False) -> tuple[list[float], list[float]]: ...

@@ -428,18 +428,23 @@ class PitchLoop:
         return _elastic_from_ritz(self._ritz, self.vehicle, p0, self.damping, self.x_imu, self.x_force)
 
     def _min_frequency(self) -> float:
-        ev = self.elastic_model(0.0).eigenvalues()
-        return 0.5 * abs(ev[0].imag) / (2 * np.pi)
+        if "min_frequency" not in self._cache:
+            ev = self.elastic_model(0.0).eigenvalues()
+            self._cache["min_frequency"] = 0.5 * abs(ev[0].imag) / (2 * np.pi)
+        return self._cache["min_frequency"]
 
     def dominant_bending(self, p0: float) -> tuple[float, float]:
         """``(growth [1/s], frequency [Hz])`` of the least stable bending mode of the loop without
         notch at ``p0`` (closed-loop eigen-analysis): the mode the loop drives, which dominates
         the estimator's input and on which the adaptive notch settles."""
-        s = self.analyse(p0, None)["s"]
-        f = np.abs(s.imag) / (2 * np.pi)
-        sel = f >= self._min_frequency()
-        i = int(np.argmax(np.where(sel, s.real, -np.inf)))
-        return float(s.real[i]), float(f[i])
+        key = ("dominant", round(float(p0), 12))
+        if key not in self._cache:
+            s = self.analyse(p0, None)["s"]
+            f = np.abs(s.imag) / (2 * np.pi)
+            sel = f >= self._min_frequency()
+            i = int(np.argmax(np.where(sel, s.real, -np.inf)))
+            self._cache[key] = (float(s.real[i]), float(f[i]))
+        return self._cache[key]
 
     def bending_frequency(self, p0: float) -> float:
         """Frequency [Hz] of the dominant bending mode at ``p0`` (see :meth:`dominant_bending`)."""
