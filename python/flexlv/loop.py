@@ -535,7 +535,7 @@ class PitchLoop:
         ``notch``: ``"adaptive"`` (FRLS-tuned, starting at ``notch_f0``), ``"fixed"`` (at
         ``notch_f0``, default the least-damped bending frequency) or ``None``.
         ``reference``: pitch command θref [rad] — a number (a step at t = 0), a callable of t or
-        an array with one value per sample (default: a 1° step).
+        an array with one value per sample (default: a 0.2° step, inside the actuator limits).
         ``initial``: ``(theta, rate, eta, eta_dot)`` at t = 0 (default: at rest).
         ``elastic=False`` runs the rigid loop only.
         """
@@ -556,7 +556,7 @@ class PitchLoop:
         n = max(1, int(round(t_end * self.fs)))
         t = np.arange(n) / self.fs
         if reference is None:
-            reference = math.radians(1.0)
+            reference = math.radians(0.2)
         if callable(reference):
             ref = np.asarray([reference(ti) for ti in t], dtype=float)
         elif np.ndim(reference) == 0:
