@@ -147,32 +147,11 @@ impl PyRitzModel {
         match damping {
             None => Ok(self.dynamics.clone()),
             Some(z) => {
-                check_damping(&z, self.inner.n())?;
+                stability::check_damping(&z, self.inner.n())?;
                 Ok(Dynamics::new(&self.inner, Some(&z))?)
             }
         }
     }
-}
-
-fn check_damping(z: &[f64], n: usize) -> PyCoreResult<()> {
-    if z.len() != n {
-        return Err(CoreError::InvalidInput {
-            name: "damping",
-            reason: "needs one damping ratio per Ritz mode",
-        }
-        .into());
-    }
-    for &v in z {
-        if !(v.is_finite() && (0.0..=10.0).contains(&v)) {
-            return Err(CoreError::InvalidParameter {
-                name: "damping",
-                allowed: "0 <= zeta <= 10 for every mode",
-                value: v,
-            }
-            .into());
-        }
-    }
-    Ok(())
 }
 
 fn critical_dict<'py>(py: Python<'py>, c: &Critical) -> PyResult<Bound<'py, PyDict>> {
@@ -248,7 +227,7 @@ impl PyRitzModel {
         py: Python<'py>,
         zeta: Vec<f64>,
     ) -> PyCoreResult<Bound<'py, PyArray2<f64>>> {
-        check_damping(&zeta, self.inner.n())?;
+        stability::check_damping(&zeta, self.inner.n())?;
         Ok(mat_to_array(&self.inner.damping_matrix(&zeta)).into_pyarray(py))
     }
     /// μ = ω² eigenvalues of M⁻¹K(P0), sorted by real part.

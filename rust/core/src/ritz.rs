@@ -117,16 +117,6 @@ impl RitzModel {
         })
     }
 
-    /// Writes K(P0) into `out` (N×N) without allocating.
-    pub fn stiffness_into(&self, p0: f64, out: &mut Mat<f64>) {
-        let n = self.n();
-        for j in 0..n {
-            for i in 0..n {
-                out[(i, j)] = self.k0[(i, j)] - p0 * self.g[(i, j)] + p0 * self.f[(i, j)];
-            }
-        }
-    }
-
     /// Modal damping matrix C = diag(2 ζi ωi) with ωi = λi² (the P0 = 0 frequencies).
     pub fn damping_matrix(&self, zeta: &[f64]) -> Mat<f64> {
         let n = self.n();

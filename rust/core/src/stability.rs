@@ -166,24 +166,30 @@ impl CriticalOptions {
             });
         }
         if let Some(z) = &self.damping {
-            if z.len() != n {
-                return Err(CoreError::InvalidInput {
-                    name: "damping",
-                    reason: "needs one damping ratio per Ritz mode",
-                });
-            }
-            for &v in z {
-                if !(v.is_finite() && (0.0..=10.0).contains(&v)) {
-                    return Err(CoreError::InvalidParameter {
-                        name: "damping",
-                        allowed: "0 <= zeta <= 10 for every mode",
-                        value: v,
-                    });
-                }
-            }
+            check_damping(z, n)?;
         }
         Ok(())
     }
+}
+
+/// Validates modal damping ratios: one per Ritz mode, each finite with 0 ≤ ζ ≤ 10.
+pub fn check_damping(zeta: &[f64], n: usize) -> CoreResult<()> {
+    if zeta.len() != n {
+        return Err(CoreError::InvalidInput {
+            name: "damping",
+            reason: "needs one damping ratio per Ritz mode",
+        });
+    }
+    for &v in zeta {
+        if !(v.is_finite() && (0.0..=10.0).contains(&v)) {
+            return Err(CoreError::InvalidParameter {
+                name: "damping",
+                allowed: "0 <= zeta <= 10 for every mode",
+                value: v,
+            });
+        }
+    }
+    Ok(())
 }
 
 /// Validates a follower force value, `|P0| ≤ 1e7` and finite.
@@ -233,12 +239,16 @@ impl Dynamics {
         self.a0.nrows()
     }
 
+    /// Entry (i, j) of M⁻¹K(P0) = M⁻¹K0 − P0·M⁻¹G + P0·M⁻¹F.
+    #[inline]
+    fn entry(&self, i: usize, j: usize, p0: f64) -> f64 {
+        self.a0[(i, j)] - p0 * self.ag[(i, j)] + p0 * self.af[(i, j)]
+    }
+
     /// M⁻¹K(P0).
     pub fn system_matrix(&self, p0: f64) -> Mat<f64> {
         let n = self.n();
-        Mat::<f64>::from_fn(n, n, |i, j| {
-            self.a0[(i, j)] - p0 * self.ag[(i, j)] + p0 * self.af[(i, j)]
-        })
+        Mat::<f64>::from_fn(n, n, |i, j| self.entry(i, j, p0))
     }
 
     /// μ = ω² (undamped), sorted by real part then imaginary part.
@@ -253,7 +263,7 @@ impl Dynamics {
             let a = ws.matrix_mut();
             for j in 0..n {
                 for i in 0..n {
-                    a[(i, j)] = self.a0[(i, j)] - p0 * self.ag[(i, j)] + p0 * self.af[(i, j)];
+                    a[(i, j)] = self.entry(i, j, p0);
                 }
             }
         }
@@ -277,10 +287,7 @@ impl Dynamics {
                     s[(i, j)] = match (i < n, j < n) {
                         (true, true) => 0.0,
                         (true, false) => (i == j - n) as u8 as f64,
-                        (false, true) => {
-                            let (r, c) = (i - n, j);
-                            -(self.a0[(r, c)] - p0 * self.ag[(r, c)] + p0 * self.af[(r, c)])
-                        }
+                        (false, true) => -self.entry(i - n, j, p0),
                         (false, false) => self.ac.as_ref().map_or(0.0, |c| -c[(i - n, j - n)]),
                     };
                 }
