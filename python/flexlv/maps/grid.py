@@ -28,7 +28,6 @@ import logging
 import math
 import numbers
 import os
-import time
 import zipfile
 import zlib
 from collections import Counter
@@ -39,9 +38,16 @@ import numpy as np
 
 import flexlv
 from flexlv import _core
-from flexlv._checkpoint import Checkpoint
-from flexlv._progress import Progress, check_progress
+from flexlv._progress import check_progress
 from flexlv._validate import as_finite_float, as_int, as_real_array
+from flexlv.maps._chunks import (
+    CHUNK_SECONDS,
+    DEFAULT_CHUNK_SIZE,
+    GridWork,
+    check_checkpoint,
+    check_executor,
+    run_grid,
+)
 from flexlv.maps._plot import TYPE_ORDER as _TYPE_ORDER  # matplotlib is imported lazily there
 from flexlv.structure.beam import (
     CriticalForce,
@@ -64,6 +70,8 @@ __all__ = [
     "KIND_FAILED",
     "KIND_NAMES",
     "MAX_CONFIGURATIONS",
+    "CHUNK_SECONDS",
+    "DEFAULT_CHUNK_SIZE",
 ]
 
 log = logging.getLogger(__name__)
@@ -79,11 +87,10 @@ MAX_CONFIGURATIONS: int = _core.MAX_BATCH
 #: Longest failure reason kept per configuration (characters).
 MAX_REASON = 400
 
-DEFAULT_CHUNK_SIZE = 256  # with an executor; in this process the chunks adapt to ~CHUNK_SECONDS
-CHUNK_SECONDS = 0.2
-
-_FIELDS = ("p0", "kind", "mode_a", "mode_b", "frequency", "error")
+# the per-point arrays of a chunk (checkpoint records hold exactly these)
 _DTYPES = {"p0": "f8", "kind": "i1", "mode_a": "i2", "mode_b": "i2", "frequency": "f8"}
+_FIELD_DTYPES = {**_DTYPES, "error": "U"}
+_FILL = {"p0": np.nan, "kind": KIND_NONE, "mode_a": 0, "mode_b": 0, "frequency": np.nan, "error": ""}
 
 
 # ----------------------------------------------------------------------------------------------
@@ -112,17 +119,6 @@ def _axes(l1, kr, ks) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     for v in np.unique(as_):
         _core.JointedBeam(ok_l1, ok_k, float(v))
     return a1, ar, as_
-
-
-def _check_checkpoint(checkpoint) -> Path | None:
-    if checkpoint is None:
-        return None
-    if not isinstance(checkpoint, (str, os.PathLike)) or (isinstance(checkpoint, str) and not checkpoint):
-        raise TypeError(f"checkpoint must be a file path (str or os.PathLike) or None, got {checkpoint!r}")
-    path = Path(checkpoint)
-    if path.is_dir():
-        raise ValueError(f"checkpoint: {path} is a directory; needs a file path")
-    return path
 
 
 def check_map_arguments(l1, kr, ks, n_modes=8, n_monitor=_core.DEFAULT_N_MONITOR, chunk_size=None):
@@ -155,6 +151,17 @@ def _map_key(l1, kr, ks, n_modes: int, n_monitor: int) -> str:
     return h.hexdigest()
 
 
+def _record_values_problem(arrays: dict, n_modes: int) -> str | None:
+    """Why a checkpoint record's values cannot be used (its shapes and dtypes are checked by
+    :func:`flexlv.maps._chunks.run_grid`)."""
+    if not np.isin(arrays["kind"], list(KIND_NAMES)).all():
+        return "unknown outcome codes"
+    for m in ("mode_a", "mode_b"):
+        if arrays[m].min() < 0 or arrays[m].max() > n_modes:
+            return f"{m!r} outside 0..{n_modes}"
+    return None
+
+
 # ----------------------------------------------------------------------------------------------
 # the unit of work (module level so that it pickles for process pools and Dask)
 # ----------------------------------------------------------------------------------------------
@@ -169,23 +176,6 @@ def compute_chunk(l1: np.ndarray, kr: np.ndarray, ks: np.ndarray, n_modes: int, 
     r = critical_force_points(l1, kr, ks, n_modes=n_modes, n_monitor=n_monitor)
     out = {k: np.array(getattr(r, k), dtype=_DTYPES[k]) for k in _DTYPES}
     out["error"] = np.array([e[:MAX_REASON] for e in r.error], dtype=str)
-    return out
-
-
-def _tasks(done: np.ndarray, chunk_size: int) -> list[tuple[int, int]]:
-    """Contiguous ``(start, stop)`` runs of not-done points, cut at multiples of ``chunk_size``."""
-    out = []
-    n = done.size
-    for c0 in range(0, n, chunk_size):
-        c1 = min(n, c0 + chunk_size)
-        seg = ~done[c0:c1]
-        if not seg.any():
-            continue
-        if seg.all():
-            out.append((c0, c1))
-            continue
-        edges = np.flatnonzero(np.diff(np.concatenate(([0], seg.view(np.int8), [0]))))
-        out.extend((c0 + int(a), c0 + int(b)) for a, b in zip(edges[::2], edges[1::2]))
     return out
 
 
@@ -248,61 +238,44 @@ def stability_map(
         work starts and before the checkpoint file is created.
     """
     a1, ar, as_, n, nm, cs = check_map_arguments(l1, kr, ks, n_modes, n_monitor, chunk_size)
-    if executor is not None and not callable(getattr(executor, "submit", None)):
-        raise TypeError(f"executor must be a concurrent.futures.Executor (has .submit), got {executor!r}")
+    check_executor(executor)
     check_progress(progress)
-    ckpt_path = _check_checkpoint(checkpoint)  # every argument is checked before the file is touched
+    ckpt_path = check_checkpoint(checkpoint)  # every argument is checked before the file is touched
     total = a1.size * ar.size * as_.size
     shape = (a1.size, ar.size, as_.size)
     L, R, S = (g.ravel() for g in np.meshgrid(a1, ar, as_, indexing="ij"))
 
-    out = {
-        "p0": np.full(total, np.nan),
-        "kind": np.full(total, KIND_NONE, dtype=np.int8),
-        "mode_a": np.zeros(total, dtype=np.int16),
-        "mode_b": np.zeros(total, dtype=np.int16),
-        "frequency": np.full(total, np.nan),
-        "error": np.full(total, "", dtype=object),
+    def arguments(s: int, e: int) -> tuple:
+        return L[s:e].copy(), R[s:e].copy(), S[s:e].copy(), n, nm
+
+    work = GridWork(
+        compute=compute_chunk,  # looked up now, so that a replaced compute_chunk is used
+        arguments=arguments,
+        total=total,
+        fields=_FIELD_DTYPES,
+        fill=_FILL,
+        check=lambda arrays: _record_values_problem(arrays, n),
+    )
+    header = {
+        "key": _map_key(a1, ar, as_, n, nm),
+        "shape": list(shape),
+        "n_modes": n,
+        "n_monitor": nm,
+        "flexlv_version": flexlv.__version__,
     }
-    done = np.zeros(total, dtype=bool)
-
-    ckpt = None
-    dropped = 0
-    if ckpt_path is not None:
-        header = {
-            "key": _map_key(a1, ar, as_, n, nm),
-            "shape": list(shape),
-            "n_modes": n,
-            "n_monitor": nm,
-            "flexlv_version": flexlv.__version__,
-        }
-        ckpt = Checkpoint(ckpt_path, header)
-        dropped = len(ckpt.damaged)
-        for start, count, arrays in ckpt.records:
-            reason = _record_problem(start, count, arrays, total, n)
-            if reason is not None:
-                dropped += 1
-                log.warning("checkpoint %s: record at %d dropped: %s", ckpt_path, start, reason)
-                continue
-            _store(out, done, start, count, arrays)
-    resumed = int(done.sum())
-
-    def finish(start: int, stop: int, arrays: dict) -> None:
-        _store(out, done, start, stop - start, arrays)
-        if ckpt is not None:
-            ckpt.append(start, stop - start, arrays)
-        bar.update(stop - start)
-
-    bar = Progress(progress, total, resumed, unit="config", desc="stability map")
-    try:
-        if executor is None:
-            _run_here(done, cs, (L, R, S), n, nm, finish)
-        else:
-            _run_on_executor(executor, _tasks(done, cs or DEFAULT_CHUNK_SIZE), (L, R, S), n, nm, finish)
-    finally:
-        bar.close()
-
-    errors = out["error"].astype(str)
+    run = run_grid(
+        work,
+        executor=executor,
+        progress=progress,
+        checkpoint=ckpt_path,
+        header=header,
+        chunk_size=cs,
+        max_chunk=DEFAULT_CHUNK_SIZE * 16,
+        unit="config",
+        desc="stability map",
+    )
+    out = run.arrays
+    errors = out["error"]
     return StabilityMap(
         l1=a1,
         kr=ar,
@@ -314,90 +287,10 @@ def stability_map(
         error=errors.reshape(shape),
         n_modes=n,
         n_monitor=nm,
-        resumed=resumed,
-        computed=total - resumed,
-        checkpoint_dropped=dropped,
+        resumed=run.resumed,
+        computed=run.computed,
+        checkpoint_dropped=run.dropped,
     )
-
-
-def _record_problem(start: int, count: int, arrays: dict, total: int, n_modes: int) -> str | None:
-    """Why a checkpoint record cannot be used (``None`` if it can)."""
-    if not (0 <= start and 1 <= count and start + count <= total):
-        return f"points {start}..{start + count - 1} are outside the grid of {total}"
-    for k in _FIELDS:
-        v = arrays.get(k)
-        if v is None:
-            return f"no {k!r} array"
-        if v.shape != (count,):
-            return f"{k!r} has shape {v.shape}, expected ({count},)"
-        if k in _DTYPES and v.dtype != np.dtype(_DTYPES[k]):
-            return f"{k!r} has dtype {v.dtype}, expected {np.dtype(_DTYPES[k])}"
-        if k == "error" and v.dtype.kind != "U":
-            return f"'error' has dtype {v.dtype}, expected a unicode string"
-    if not np.isin(arrays["kind"], list(KIND_NAMES)).all():
-        return "unknown outcome codes"
-    for m in ("mode_a", "mode_b"):
-        if arrays[m].min() < 0 or arrays[m].max() > n_modes:
-            return f"{m!r} outside 0..{n_modes}"
-    return None
-
-
-def _store(out: dict, done: np.ndarray, start: int, count: int, arrays: dict) -> None:
-    sl = slice(start, start + count)
-    for k in _FIELDS:
-        out[k][sl] = arrays[k]
-    done[sl] = True
-
-
-def _run_here(done: np.ndarray, chunk_size: int | None, grid, n: int, nm: int, finish) -> None:
-    """The missing points in this process, chunk by chunk (each parallel in the core).
-
-    Without an explicit ``chunk_size`` the chunk adapts so that one lasts about
-    ``CHUNK_SECONDS``: Ctrl-C (or a raising progress callback) then stops the sweep within a
-    fraction of a second, and every chunk finished before it is kept (and checkpointed).
-    """
-    L, R, S = grid
-    size = chunk_size or 8
-    for run_start, run_stop in _tasks(done, MAX_CONFIGURATIONS):
-        s = run_start
-        while s < run_stop:
-            e = min(run_stop, s + size)
-            t0 = time.perf_counter()
-            arrays = compute_chunk(L[s:e], R[s:e], S[s:e], n, nm)
-            dt = time.perf_counter() - t0
-            finish(s, e, arrays)
-            if chunk_size is None:
-                per_point = max(dt, 1e-6) / (e - s)
-                size = int(min(4 * size, max(1, CHUNK_SECONDS / per_point), DEFAULT_CHUNK_SIZE * 16))
-            s = e
-
-
-def _run_on_executor(executor, tasks, grid, n, nm, finish) -> None:
-    """Submit every chunk, store each as it completes; on failure keep all finished work."""
-    L, R, S = grid
-    futures: dict = {}
-    try:
-        for s, e in tasks:
-            f = executor.submit(compute_chunk, L[s:e].copy(), R[s:e].copy(), S[s:e].copy(), n, nm)
-            futures[f] = (s, e)
-        for f in cf.as_completed(futures):
-            s, e = futures.pop(f)
-            finish(s, e, f.result())
-    except BaseException as exc:
-        for f in futures:
-            f.cancel()
-        # store what finished anyway; after an ordinary error also wait for the running chunks
-        pending = [f for f in futures if not f.cancelled()]
-        if not isinstance(exc, KeyboardInterrupt) and pending:
-            cf.wait(pending)
-        for f in pending:
-            if f.done() and not f.cancelled() and f.exception() is None:
-                s, e = futures[f]
-                try:
-                    finish(s, e, f.result())
-                except BaseException:  # a raising progress callback must not hide `exc`
-                    pass
-        raise
 
 
 # ----------------------------------------------------------------------------------------------

@@ -1,0 +1,228 @@
+"""Vehicle stability maps on the shared map machinery: executors give identical results, an
+interrupted or killed map resumes from its checkpoint to the same bits, Ctrl-C stops it within a
+second keeping what finished, progress is reported."""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import flexlv
+from flexlv._checkpoint import Checkpoint
+from flexlv.maps import vehicle_grid
+from test_maps_checkpoint import CountingPool, FailingPool, Interrupt
+from test_vehicle_map import VK, _assert_same
+
+AXES = {"joints[1].kr": np.logspace(9.0, 12.0, 3), "point_masses[0].x": np.linspace(2.0, 9.0, 4)}
+TOTAL = 12
+CHUNK = 3  # -> 4 chunks
+TESTS = Path(__file__).parent
+
+
+@pytest.fixture(scope="module")
+def reference():
+    return flexlv.vehicle_stability_map(VK, AXES, progress=False)
+
+
+@pytest.fixture
+def counting(monkeypatch):
+    """The sizes of the chunks actually computed in this process."""
+    calls = []
+    real = vehicle_grid.compute_vehicle_chunk
+
+    def wrapped(structure, paths, columns, *rest):
+        calls.append(columns[0].size)
+        return real(structure, paths, columns, *rest)
+
+    monkeypatch.setattr(vehicle_grid, "compute_vehicle_chunk", wrapped)
+    return calls
+
+
+def _interrupt_after(k):
+    def progress(done, total):
+        assert total == TOTAL
+        if done >= k * CHUNK:
+            raise Interrupt(f"stop after {done}")
+
+    return progress
+
+
+def test_chunking_and_executors_agree(reference):
+    assert reference.counts() == {"flutter": 8, "divergence": 4, "none": 0, "failed": 0}
+    _assert_same(flexlv.vehicle_stability_map(VK, AXES, progress=False, chunk_size=5), reference)
+    with cf.ThreadPoolExecutor(2) as ex:
+        _assert_same(
+            flexlv.vehicle_stability_map(VK, AXES, executor=ex, progress=False, chunk_size=2), reference
+        )
+    with cf.ProcessPoolExecutor(2) as ex:
+        _assert_same(
+            flexlv.vehicle_stability_map(VK, AXES, executor=ex, progress=False, chunk_size=4), reference
+        )
+
+
+def test_dask_client_agrees(reference):
+    distributed = pytest.importorskip("distributed")
+    with (
+        distributed.LocalCluster(
+            n_workers=1, threads_per_worker=2, processes=True, dashboard_address=":0"
+        ) as cluster,
+        distributed.Client(cluster, timeout="60s") as client,
+    ):
+        m = flexlv.vehicle_stability_map(
+            VK, AXES, executor=client.get_executor(), progress=False, chunk_size=3
+        )
+    _assert_same(m, reference)
+
+
+@pytest.mark.parametrize("k", [1, 3])
+def test_interrupt_then_resume(tmp_path, reference, counting, k):
+    ck = tmp_path / "map.ckpt"
+    with pytest.raises(Interrupt):
+        flexlv.vehicle_stability_map(VK, AXES, progress=_interrupt_after(k), checkpoint=ck, chunk_size=CHUNK)
+    assert counting == [CHUNK] * k
+    counting.clear()
+    m = flexlv.vehicle_stability_map(VK, AXES, progress=False, checkpoint=ck, chunk_size=CHUNK)
+    assert sum(counting) == TOTAL - k * CHUNK  # only the missing points are computed
+    assert (m.resumed, m.computed) == (k * CHUNK, TOTAL - k * CHUNK)
+    _assert_same(m, reference)
+    counting.clear()
+    m3 = flexlv.vehicle_stability_map(VK, AXES, progress=False, checkpoint=ck)
+    assert counting == [] and m3.computed == 0
+    _assert_same(m3, reference)
+
+
+def test_executor_failure_keeps_finished_chunks_and_resumes(tmp_path, reference):
+    ck = tmp_path / "map.ckpt"
+    with FailingPool(k=2) as ex, pytest.raises(Interrupt, match="worker lost"):
+        flexlv.vehicle_stability_map(VK, AXES, executor=ex, progress=False, checkpoint=ck, chunk_size=CHUNK)
+    with CountingPool() as ex:
+        m = flexlv.vehicle_stability_map(
+            VK, AXES, executor=ex, progress=False, checkpoint=ck, chunk_size=CHUNK
+        )
+        assert ex.submitted == TOTAL // CHUNK - 2
+    assert m.resumed == 2 * CHUNK
+    _assert_same(m, reference)
+
+
+def test_checkpoint_of_other_arguments_is_refused(tmp_path):
+    ck = tmp_path / "map.ckpt"
+    flexlv.vehicle_stability_map(VK, AXES, n_modes=6, progress=False, checkpoint=ck)
+    size = ck.stat().st_size
+    others = [
+        dict(vehicle=VK, parameters=AXES, n_modes=6, damping=0.01),
+        dict(vehicle=VK, parameters=AXES, n_modes=7),
+        dict(vehicle=VK, parameters={**AXES, "point_masses[0].x": [2.0, 3.0]}, n_modes=6),
+        dict(vehicle=VK.replace(point_masses=VK.point_masses[:2]), parameters=AXES, n_modes=6),
+    ]
+    for kw in others:
+        with pytest.raises(ValueError, match="checkpoint.*other arguments"):
+            flexlv.vehicle_stability_map(**kw, progress=False, checkpoint=ck)
+    assert ck.stat().st_size == size
+
+
+def test_progress_bar_and_callback(capsys):
+    seen = []
+    flexlv.vehicle_stability_map(VK, AXES, n_modes=4, progress=lambda d, t: seen.append((d, t)), chunk_size=5)
+    assert seen == [(5, 12), (10, 12), (12, 12)]
+    flexlv.vehicle_stability_map(VK, AXES, n_modes=4, progress=True, chunk_size=5)
+    err = capsys.readouterr().err
+    assert "12/12" in err and "vehicle stability map" in err
+    flexlv.vehicle_stability_map(VK, AXES, n_modes=4, progress="auto")  # stderr is no terminal
+    assert capsys.readouterr().err == ""
+
+
+_SCRIPT = """
+import sys, time
+import numpy as np
+sys.path.insert(0, {tests!r})
+import flexlv
+from test_vehicle_map import VK
+print("start", flush=True)
+try:
+    flexlv.vehicle_stability_map(VK, {axes}, progress={progress}, checkpoint={ckpt!r}, **{kwargs!r})
+except KeyboardInterrupt:
+    print("interrupted", flush=True)
+    sys.exit(3)
+print("finished", flush=True)
+"""
+
+
+def _records_written(path: Path) -> int:
+    """Record tags in the file (read only: the map may still be appending)."""
+    return path.read_bytes().count(b"CHNK") if path.exists() else 0
+
+
+def _start(tmp_path, axes: str, progress: str, ckpt: Path, kwargs: dict) -> subprocess.Popen:
+    script = textwrap.dedent(_SCRIPT).format(
+        tests=str(TESTS), axes=axes, progress=progress, ckpt=str(ckpt), kwargs=kwargs
+    )
+    return subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
+
+
+def _wait_for_records(proc, path: Path, n: int, timeout: float = 60.0) -> None:
+    t_end = time.monotonic() + timeout
+    while _records_written(path) < n:
+        assert proc.poll() is None, "the map finished before it could be stopped"
+        assert time.monotonic() < t_end, "no checkpoint records written"
+        time.sleep(0.02)
+
+
+def test_sigkill_then_resume_is_identical(tmp_path):
+    """A map killed (SIGKILL: no cleanup at all) resumes from its checkpoint to the same bits as
+    an uninterrupted one, computing only the missing points."""
+    axes = {"joints[1].kr": np.logspace(9.0, 12.0, 8), "point_masses[0].x": np.linspace(2.0, 9.0, 5)}
+    axes_src = "{'joints[1].kr': np.logspace(9.0, 12.0, 8), 'point_masses[0].x': np.linspace(2.0, 9.0, 5)}"
+    ck = tmp_path / "map.ckpt"
+    # chunks of one point, slowed by the progress callback, so that the kill lands mid-map
+    proc = _start(tmp_path, axes_src, "lambda d, t: time.sleep(0.05)", ck, {"chunk_size": 1, "n_modes": 6})
+    assert proc.stdout.readline().strip() == "start"
+    _wait_for_records(proc, ck, 10)
+    proc.kill()
+    proc.wait(10)
+    assert proc.returncode == -signal.SIGKILL
+    m = flexlv.vehicle_stability_map(VK, axes, n_modes=6, progress=False, checkpoint=ck)
+    assert 9 <= m.resumed < 40 and m.resumed + m.computed == 40
+    _assert_same(m, flexlv.vehicle_stability_map(VK, axes, n_modes=6, progress=False))
+
+
+def test_ctrl_c_stops_a_map_within_a_second_and_keeps_what_finished(tmp_path):
+    ck = tmp_path / "map.ckpt"
+    kwargs = {"n_modes": 24, "damping": 0.01}
+    axes_src = "{'joints[1].kr': np.logspace(9.0, 12.0, 30), 'point_masses[0].x': np.linspace(1.0, 3.5, 30)}"
+    proc = _start(tmp_path, axes_src, "False", ck, kwargs)  # about 20 s of work, adaptive chunks
+    assert proc.stdout.readline().strip() == "start"
+    _wait_for_records(proc, ck, 2)
+    t0 = time.monotonic()
+    proc.send_signal(signal.SIGINT)
+    rc = proc.wait(10)
+    latency = time.monotonic() - t0
+    assert rc == 3 and proc.stdout.read().strip() == "interrupted"
+    assert latency < 1.5, f"Ctrl-C took {latency:.2f} s"
+    axes = {"joints[1].kr": np.logspace(9.0, 12.0, 30), "point_masses[0].x": np.linspace(1.0, 3.5, 30)}
+    c = Checkpoint(ck, {"key": _key(axes, **kwargs)})
+    assert not c.damaged and 2 <= len(c.records) and sum(n for _, n, _ in c.records) < 900
+    # the kept points are the map's: recompute the first record's points directly
+    start, count, arrays = c.records[0]
+    cols = tuple(g.ravel()[start : start + count] for g in np.meshgrid(*axes.values(), indexing="ij"))
+    paths = [vehicle_grid._parse(VK, p) for p in axes]
+    direct = vehicle_grid.compute_vehicle_chunk(
+        vehicle_grid._structure(VK), paths, cols, 24, 4, [0.01] * 24, None
+    )
+    for name in ("thrust", "kind", "mode_a", "mode_b", "frequency", "error"):
+        np.testing.assert_array_equal(arrays[name], direct[name], err_msg=name)
+
+
+def _key(axes: dict, n_modes: int, damping: float) -> str:
+    names = tuple(axes)
+    values = tuple(np.asarray(v, dtype=float) for v in axes.values())
+    return vehicle_grid._map_key(
+        vehicle_grid._structure(VK), names, values, n_modes, 4, [damping] * n_modes, None
+    )
