@@ -16,7 +16,9 @@ energy itself:
   K0 − ω²·M (Sylvester's law of inertia, from ``scipy.linalg.ldl``) minus the two rigid-body modes;
 - the critical thrust from the elastic FE modes as the basis (a modal reduction of the FE model,
   not of the exact modes): undamped, the first P0 where a monitored μ = ω² pair turns complex
-  (flutter) or a μ crosses zero (divergence), by a scan and bisection.
+  (flutter) or a μ crosses zero (divergence); damped (modal damping ratios on the reduced modes,
+  joint dashpots from the assembled damping matrix), the first P0 where a monitored eigenvalue of
+  the first-order system has Re s > 0; both by a scan and bisection.
 
 FE frequencies converge to the exact ones from above (error ∝ h⁴ in ω²).
 """
@@ -29,7 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
-__all__ = ["FiniteElementVehicle"]
+__all__ = ["FiniteElementVehicle", "ReducedFiniteElementVehicle"]
 
 _GAUSS_S = 0.5 + 0.5 * np.array([-math.sqrt(0.6), 0.0, math.sqrt(0.6)])
 _GAUSS_W = np.array([5.0, 8.0, 5.0]) / 18.0
@@ -65,14 +67,56 @@ def _element(ei: float, m: float, h: float):
 
 
 @dataclass(frozen=True)
+class ReducedFiniteElementVehicle:
+    """The FE model reduced on its own first ``n`` elastic modes Φ (mass-normalised), SI units:
+    ``q'' + C q' + (K0 + P0 (F - G)) q = Φᵀ f(t)``.
+
+    Attributes
+    ----------
+    omega : ndarray
+        The FE natural frequencies, rad/s (``K0 = diag(omega^2)``).
+    k0, thrust, c : ndarray
+        ``Φᵀ K0 Φ``, ``Φᵀ (F - G) Φ`` per newton of thrust, and
+        ``C = diag(2 ζ_i ω_i) + Φᵀ C_joint Φ`` (modal damping on the reduced modes and the joint
+        dashpots).
+    phi : ndarray
+        The modes at every FE DOF, ``(n_dofs, n)``.
+    """
+
+    omega: np.ndarray
+    k0: np.ndarray
+    thrust: np.ndarray
+    c: np.ndarray
+    phi: np.ndarray
+
+    def state_matrix(self, p0: float) -> np.ndarray:
+        """``[[0, I], [-(K0 + P0 (F - G)), -C]]`` of the state ``(q, q')``, 1/s."""
+        n = self.omega.size
+        a = np.zeros((2 * n, 2 * n))
+        a[:n, n:] = np.eye(n)
+        a[n:, :n] = -(self.k0 + p0 * self.thrust)
+        a[n:, n:] = -self.c
+        return a
+
+    def state_eigenvalues(self, p0: float) -> np.ndarray:
+        """Eigenvalues of :meth:`state_matrix`, 1/s, sorted by imaginary then real part."""
+        s = np.linalg.eigvals(self.state_matrix(p0))
+        return s[np.lexsort((s.real, s.imag))]
+
+
+@dataclass(frozen=True)
 class FiniteElementVehicle:
-    """The FE model of ``vehicle`` (a :class:`flexlv.Vehicle`) with about ``n_elements`` elements."""
+    """The FE model of ``vehicle`` (a :class:`flexlv.Vehicle`) with about ``n_elements`` elements.
+
+    ``nodes`` holds ``(x, dof_w, dof_theta)`` of every node, nose to tail (at a joint the
+    nose-side node first)."""
 
     k0: np.ndarray
     m: np.ndarray
     g: np.ndarray
     f: np.ndarray
     c: np.ndarray
+    nodes: tuple = ()
 
     @classmethod
     def of(cls, vehicle, n_elements: int = 200) -> FiniteElementVehicle:
@@ -148,7 +192,14 @@ class FiniteElementVehicle:
             mm[nd[2], nd[2]] += p.inertia
         tail = nodes[-1]
         f[tail[1], tail[2]] = 1.0
-        return cls(k0=k0, m=mm, g=g, f=f, c=c)
+        return cls(k0=k0, m=mm, g=g, f=f, c=c, nodes=tuple(nodes))
+
+    def deflection_dof(self, x: float) -> int:
+        """The deflection DOF of the node at ``x`` (m; the nose-side node at a joint)."""
+        for xn, w, _ in self.nodes:
+            if abs(xn - x) <= 1e-9 * max(1.0, abs(x)):
+                return w
+        raise ValueError(f"x = {x} m is not a node of the FE mesh")
 
     def natural_frequencies(self, n: int = 8) -> np.ndarray:
         """The first ``n`` elastic natural frequencies, rad/s."""
@@ -162,27 +213,71 @@ class FiniteElementVehicle:
         ev = np.linalg.eigvalsh(d)
         return int(np.sum(ev < 0)) - 2
 
-    def critical_thrust(
-        self, n_modes: int = 12, n_monitor: int = 4, p0_max: float = 1e12, rel_tol: float = 1e-8
-    ):
-        """(thrust [N], kind) of the undamped FE model reduced on its own first ``n_modes``
-        elastic modes: scan in P0 by ~1 % of the first mode's scale, then bisection."""
+    def reduced(self, n_modes: int, damping=None) -> ReducedFiniteElementVehicle:
+        """The FE model reduced on its own first ``n_modes`` elastic modes, with modal damping
+        ratios ``damping`` (one, or one per mode) on them and the joint dashpots."""
         w2, v = sla.eigh(self.k0, self.m)
-        phi = v[:, 2 : 2 + n_modes]  # mass-normalised
-        k0 = phi.T @ self.k0 @ phi
-        gf = phi.T @ (self.f - self.g) @ phi
+        phi = v[:, 2 : 2 + n_modes]
+        omega = np.sqrt(np.abs(w2[2 : 2 + n_modes]))
+        zeta = (
+            np.zeros(n_modes) if damping is None else np.broadcast_to(np.asarray(damping, float), (n_modes,))
+        )
+        c = np.diag(2.0 * zeta * omega) + phi.T @ self.c @ phi
+        return ReducedFiniteElementVehicle(
+            omega=omega,
+            k0=phi.T @ self.k0 @ phi,
+            thrust=phi.T @ (self.f - self.g) @ phi,
+            c=0.5 * (c + c.T),
+            phi=phi,
+        )
 
-        def status(p):
+    def critical_thrust(
+        self,
+        n_modes: int = 12,
+        n_monitor: int = 4,
+        p0_max: float = 1e12,
+        rel_tol: float = 1e-8,
+        damping=None,
+    ):
+        """(thrust [N], kind) of the FE model reduced on its own first ``n_modes`` elastic modes:
+        scan in P0 by ~1 % of the first mode's scale, then bisection.
+
+        Undamped (``damping=None`` and no joint dashpot): the first P0 where a monitored
+        μ = ω² pair turns complex (flutter) or a μ crosses zero (divergence). Damped (modal
+        ``damping`` ratios ζ, one or one per mode, and/or joint dashpots), as the core defines it:
+        the eigenvalues s of the first-order system ``[[0, I], [-K(P0), -C]]`` with
+        ``C = diag(2 ζ_i ω_i) + Φᵀ C_joint Φ``; the monitored ones are those with Im s ≥ 0, the
+        ``n_monitor`` smallest |s|; unstable when one has Re s > 0 (divergence if it is real,
+        flutter otherwise).
+        """
+        r = self.reduced(n_modes, damping)
+        omega, k0, gf = r.omega, r.k0, r.thrust
+        damped = damping is not None or bool(np.any(self.c != 0.0))
+        w1 = omega[0]
+        scale = self.natural_frequencies(n_monitor + 1)[-1] ** 2
+
+        def undamped(p):
             mu = np.linalg.eigvals(k0 + p * gf)
             mu = mu[np.lexsort((mu.imag, mu.real))][:n_monitor]
-            scale = abs(w2[2 + n_monitor])
             if np.any(np.abs(mu.imag) > 1e-9 * scale):
                 return "flutter"
             if np.any(mu.real < 0):
                 return "divergence"
             return None
 
-        step = w2[2] / max(np.max(np.abs(gf)), 1e-300) * 0.01
+        def damped_status(p):
+            s = np.linalg.eigvals(r.state_matrix(p))
+            s = s[s.imag >= 0.0]
+            s = s[np.argsort(np.abs(s))][:n_monitor]
+            worst = s[np.argmax(s.real)]
+            if worst.real <= 1e-10 * omega[n_monitor - 1]:
+                return None
+            return "divergence" if abs(worst.imag) <= 1e-9 * w1 else "flutter"
+
+        status = damped_status if damped else undamped
+        if status(0.0) is not None:
+            raise ValueError("the reduced FE model is unstable at P0 = 0")
+        step = w1**2 / max(np.max(np.abs(gf)), 1e-300) * 0.01
         p = 0.0
         while p < p0_max:
             q = p + step
