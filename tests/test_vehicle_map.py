@@ -180,6 +180,13 @@ def test_coupled_values_are_checked_together_not_against_the_base_vehicle():
     assert m.n_failed == 0 and m.vehicle_at(1, 0).point_masses[1].x == 5.0
 
 
+def test_vehicle_at_keeps_the_imu_and_the_force_at_the_tail():
+    m = flexlv.vehicle_stability_map(V, {"segments[2].length": [11.0, 12.5]}, n_modes=4, progress=False)
+    longer = m.vehicle_at(1)
+    assert longer.length == 23.5 and longer.x_force == 23.5 and longer.x_imu == V.x_imu == 2.0
+    assert longer.critical_thrust(n_modes=4).thrust == m.thrust[1]
+
+
 def test_netcdf_round_trip_keeps_everything(kr_x, tmp_path):
     ds = kr_x.to_xarray()
     assert ds["thrust"].dims == ("joints_1_kr", "point_masses_0_x")
@@ -198,6 +205,7 @@ def test_netcdf_round_trip_keeps_everything(kr_x, tmp_path):
     _assert_same(m, kr_x)
     assert (m.n_modes, m.n_monitor, m.damping) == (8, 4, None)
     assert m.vehicle_at(2, 1).joints[1].kr == KR[2] and m.vehicle_at(2, 1).point_masses[0].x == X[1]
+    assert (m.vehicle.x_imu, m.vehicle.x_force, m.vehicle.joints) == (VK.x_imu, VK.x_force, VK.joints)
     with pytest.raises(ValueError, match="not a flexlv vehicle stability map"):
         flexlv.VehicleStabilityMap.from_xarray(ds.drop_vars("thrust"))
 

@@ -8,7 +8,9 @@ The grid is cut into chunks of consecutive configurations (C order over ``(l1, k
 chunk runs in parallel inside the Rust core (rayon, GIL released); with ``executor=`` the chunks go
 to any :class:`concurrent.futures.Executor` instead — a Dask ``distributed.Client``'s
 ``get_executor()`` is the supported cluster engine. Finished chunks are appended to a checkpoint
-file, so an interrupted sweep rerun with the same arguments computes only what is missing.
+file, so an interrupted sweep rerun with the same arguments computes only what is missing. The
+chunking, executors, checkpoint and Ctrl-C handling are :mod:`flexlv.maps._chunks`, shared with
+:func:`flexlv.vehicle_stability_map`.
 
 Examples
 --------

@@ -236,12 +236,17 @@ def _structure_json(structure: tuple) -> dict:
     }
 
 
-def _structure_from_json(text: str) -> tuple:
-    d = json.loads(text)
-    return (
-        tuple(Segment(**s) for s in d["segments"]),
-        tuple(Joint(**j) for j in d["joints"]),
-        tuple(PointMass(**p) for p in d["point_masses"]),
+def _vehicle_json(vehicle: Vehicle) -> dict:
+    return {**_structure_json(_structure(vehicle)), "x_imu": vehicle.x_imu, "x_force": vehicle.x_force}
+
+
+def _vehicle_from_json(d: dict) -> Vehicle:
+    return Vehicle(
+        [Segment(**s) for s in d["segments"]],
+        [Joint(**j) for j in d["joints"]],
+        [PointMass(**p) for p in d["point_masses"]],
+        x_imu=d["x_imu"],
+        x_force=d["x_force"],
     )
 
 
@@ -418,7 +423,9 @@ class VehicleStabilityMap:
         }
 
     def vehicle_at(self, *index: int) -> Vehicle:
-        """The vehicle at grid index ``index`` (one integer per parameter)."""
+        """The vehicle at grid index ``index`` (one integer per parameter), with the map
+        vehicle's IMU and force point (a force point at the tail stays at the tail; an IMU beyond
+        the tail of a shortened vehicle goes to the default position)."""
         if self.vehicle is None:
             raise ValueError("vehicle_at: this map does not carry its vehicle")
         if len(index) != len(self.names):
@@ -427,7 +434,13 @@ class VehicleStabilityMap:
         for name, v, i in zip(self.names, self.values, index):
             j = as_int(f"index of {name}", i, -v.size, v.size - 1) % v.size
             changes.append((*_parse(self.vehicle, name), float(v[j])))
-        return _vehicle_of(_structure(self.vehicle), changes)
+        base = self.vehicle
+        w = _vehicle_of(_structure(base), changes)
+        x_force = w.length if base.x_force == base.length else base.x_force
+        return w.replace(
+            x_imu=base.x_imu if base.x_imu <= w.length else None,
+            x_force=x_force if x_force <= w.length else None,
+        )
 
     # -- labelled data -------------------------------------------------------------------------
     def to_xarray(self):
@@ -483,9 +496,7 @@ class VehicleStabilityMap:
             "n_modes": int(self.n_modes),
             "n_monitor": int(self.n_monitor),
             "damping": json.dumps(None if self.damping is None else list(self.damping)),
-            "vehicle": json.dumps(
-                None if self.vehicle is None else _structure_json(_structure(self.vehicle))
-            ),
+            "vehicle": json.dumps(None if self.vehicle is None else _vehicle_json(self.vehicle)),
             "flexlv_version": flexlv.__version__,
         }
         return xr.Dataset(data, coords=coords, attrs=attrs)
@@ -514,7 +525,7 @@ class VehicleStabilityMap:
                 frequency=np.asarray(ds["frequency"].values, dtype=float),
                 thrust_max=np.asarray(ds["thrust_max"].values, dtype=float),
                 damping=None if damping is None else tuple(float(z) for z in damping),
-                vehicle=None if vehicle is None else Vehicle(*_structure_from_json(json.dumps(vehicle))),
+                vehicle=None if vehicle is None else _vehicle_from_json(vehicle),
             )
         except (KeyError, json.JSONDecodeError, TypeError) as exc:
             raise ValueError(f"ds: not a flexlv vehicle stability map dataset ({exc!r})") from None

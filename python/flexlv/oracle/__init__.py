@@ -2,6 +2,11 @@
 core, used to validate it (and available to users who want a second opinion)."""
 
 from flexlv.oracle.fem import FiniteElementBeam, FiniteElementCritical
-from flexlv.oracle.fem_vehicle import FiniteElementVehicle
+from flexlv.oracle.fem_vehicle import FiniteElementVehicle, ReducedFiniteElementVehicle
 
-__all__ = ["FiniteElementBeam", "FiniteElementCritical", "FiniteElementVehicle"]
+__all__ = [
+    "FiniteElementBeam",
+    "FiniteElementCritical",
+    "FiniteElementVehicle",
+    "ReducedFiniteElementVehicle",
+]
