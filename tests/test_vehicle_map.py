@@ -152,6 +152,7 @@ def test_bad_values_are_refused_before_any_work(no_work, tmp_path, parameters, m
         ({"damping": -0.1}, "damping"),
         ({"damping": [0.01] * 3}, "damping"),
         ({"p0_max": 0.0}, "p0_max"),
+        ({"p0_max": 1e30}, "p0_max = 1e.30 N is out of range"),
         ({"chunk_size": 0}, "chunk_size"),
         ({"executor": object()}, "executor"),
         ({"progress": "yes"}, "progress"),
@@ -161,6 +162,21 @@ def test_bad_values_are_refused_before_any_work(no_work, tmp_path, parameters, m
 def test_bad_options_are_refused_before_any_work(no_work, kwargs, name):
     with pytest.raises((ValueError, TypeError), match=name):
         flexlv.vehicle_stability_map(V, {"joints[0].kr": KR}, **{"progress": False, **kwargs})
+
+
+def test_p0_max_beyond_the_core_limit_on_one_grid_vehicle(no_work):
+    """1e14 N is within the core's limit (1e7 EI_ref/L^2) on the vehicle, 1.7e14 N, not on the one
+    with a softer tail segment (EI_ref/L^2 lower), 6.1e13 N."""
+    with pytest.raises(
+        ValueError, match=r"p0_max = 1e\+14 N is out of range at segments\[2\]\.ei = 1\.5e\+09"
+    ):
+        flexlv.vehicle_stability_map(V, {"segments[2].ei": [1.2e10, 1.5e9]}, p0_max=1e14, progress=False)
+
+
+def test_a_searched_limit_is_recorded_with_the_outcome_none():
+    m = flexlv.vehicle_stability_map(V, {"joints[0].kr": KR}, p0_max=1e6, progress=False)
+    assert m.counts()["none"] == 3 and np.all(np.isposinf(m.thrust))
+    assert np.allclose(m.thrust_max, 1e6, rtol=1e-12)
 
 
 def test_duplicate_and_bad_paths(no_work):

@@ -190,8 +190,20 @@ def _vehicle_of(structure: tuple, changes: list[Change]) -> Vehicle:
     return Vehicle(lists["segments"], lists["joints"], lists["point_masses"])
 
 
-def _check_values(structure: tuple, paths: list[Path_], values: tuple) -> None:
-    """Every grid value on the vehicle, before any work: a ValueError naming the axes.
+def _check_p0_max(vehicle: Vehicle, p0_max: float | None, at: str) -> None:
+    if p0_max is None:
+        return
+    hi = _core.P0_LIMIT * vehicle.force_scale
+    if not p0_max <= hi:
+        raise ValueError(
+            f"p0_max = {p0_max:g} N is out of range{at}; allowed: 0 < p0_max <= {hi:g} N "
+            f"({_core.P0_LIMIT:g} EI_ref/L^2)"
+        )
+
+
+def _check_values(structure: tuple, paths: list[Path_], values: tuple, p0_max: float | None = None) -> None:
+    """Every grid value on the vehicle, before any work: a ValueError naming the axes (and
+    ``p0_max`` if it is beyond the core's limit on a vehicle of the grid).
 
     Joints and point masses are validated against the segments only, and a point mass's ``x``
     against the segments and the other point masses. So each value of an axis is tried alone,
@@ -205,14 +217,19 @@ def _check_values(structure: tuple, paths: list[Path_], values: tuple) -> None:
         xs = [a for a in axes if paths[a][0] == "point_masses" and paths[a][2] == "x"]
         coupled = xs if len(xs) >= 2 else []
     groups = [[a] for a in axes if a not in coupled] + ([coupled] if coupled else [])
+    segment_axes = any(p[0] == "segments" for p in paths)
+    if not segment_axes:  # the thrust scale EI_ref/L^2 is the vehicle's at every point
+        _check_p0_max(_vehicle_of(structure, []), p0_max, "")
     for group in groups:
         for combo in itertools.product(*(np.unique(values[a]) for a in group)):
             changes = [(*paths[a], float(v)) for a, v in zip(group, combo)]
+            at = ", ".join(f"{_name(paths[a])} = {v:g}" for a, v in zip(group, combo))
             try:
-                _vehicle_of(structure, changes)
+                w = _vehicle_of(structure, changes)
             except ValueError as exc:
-                at = ", ".join(f"{_name(paths[a])} = {v:g}" for a, v in zip(group, combo))
                 raise ValueError(f"{at}: not a vehicle: {exc}") from None
+            if segment_axes:
+                _check_p0_max(w, p0_max, f" at {at}")
 
 
 def _map_key(structure, names, values, n_modes, n_monitor, damping, p0_max) -> str:
@@ -669,7 +686,7 @@ def vehicle_stability_map(
     check_progress(progress)
     ckpt_path = check_checkpoint(checkpoint)
     structure = _structure(vehicle)
-    _check_values(structure, paths, values)  # every argument is checked before the file is touched
+    _check_values(structure, paths, values, pm)  # every argument is checked before the file is touched
 
     shape = tuple(v.size for v in values)
     columns = tuple(g.ravel() for g in np.meshgrid(*values, indexing="ij"))
