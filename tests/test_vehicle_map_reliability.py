@@ -202,10 +202,10 @@ def test_ctrl_c_stops_a_map_within_a_second_and_keeps_what_finished(tmp_path):
     _wait_for_records(proc, ck, 2)
     t0 = time.monotonic()
     proc.send_signal(signal.SIGINT)
-    rc = proc.wait(10)
-    latency = time.monotonic() - t0
-    assert rc == 3 and proc.stdout.read().strip() == "interrupted"
-    assert latency < 1.5, f"Ctrl-C took {latency:.2f} s"
+    line = proc.stdout.readline().strip()  # printed by the script's `except KeyboardInterrupt`
+    latency = time.monotonic() - t0  # the map's stop; the interpreter's exit comes after it
+    assert proc.wait(10) == 3 and line == "interrupted"
+    assert latency < 1.0, f"Ctrl-C took {latency:.2f} s"
     axes = {"joints[1].kr": np.logspace(9.0, 12.0, 30), "point_masses[0].x": np.linspace(1.0, 3.5, 30)}
     c = Checkpoint(ck, {"key": _key(axes, **kwargs)})
     assert not c.damaged and 2 <= len(c.records) and sum(n for _, n, _ in c.records) < 900
