@@ -75,7 +75,8 @@ def _fixture_summary() -> dict:
                 "p0cr_damped_limit_stiffness": 87.71,
                 "p0cr_damped_limit_mass": 109.2,
                 "not_a_number": np.float64("nan"),
-            }
+            },
+            "data": ["fig11_imu_response.nc", "fig12_overcritical.nc"],
         },
         "notch": {
             "tone_10db_settle_samples": 34,
@@ -256,3 +257,11 @@ def test_report_renders_in_headless_chromium(report_dir):
     finally:
         drv.quit()
     assert SCREENSHOT.stat().st_size > 10_000
+
+
+def test_report_lists_the_data_files_of_each_stage(report_dir):
+    page = _Page()
+    page.feed((report_dir / "report.html").read_text(encoding="utf-8"))
+    assert "fig11_imu_response.nc" in page.cells and "fig12_overcritical.nc" in page.cells
+    s = json.loads((report_dir / "summary.json").read_text())
+    assert s["time_response"]["data"] == ["fig11_imu_response.nc", "fig12_overcritical.nc"]

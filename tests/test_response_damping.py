@@ -87,3 +87,48 @@ def test_figures_time_response_writes_the_four_figures(tmp_path):
     assert s["fig11_newmark_rk4_rel_diff"] < 2e-3
     assert s["fig12_growth_rate_newmark"] == pytest.approx(s["fig12_growth_rate_predicted"], rel=0.02)
     assert s["p0cr_damped_limit_uniform"] < 0.97 * s["p0cr_undamped"]
+    # the data beside the figures: the runs and the paradox they were drawn from
+    _check_time_response_data(tmp_path, d)
+
+
+def _check_time_response_data(out, d):
+    import xarray as xr
+
+    from flexlv.study.figures_response import paper_force
+
+    assert d["data"] == ["fig11_imu_response.nc", "fig12_overcritical.nc", "damping_paradox.nc"]
+    v = flexlv.Vehicle.paper_example()
+    for name, p0_bar in (("fig11_imu_response.nc", 50.0), ("fig12_overcritical.nc", 110.3)):
+        with xr.open_dataset(out / name, engine="h5netcdf") as ds:
+            ds = ds.load()
+        assert ds["displacement"].attrs["units"] == "m" and ds["slope"].attrs["units"] == "rad"
+        assert ds.time.attrs["units"] == "s" and ds["displacement"].attrs["long_name"]
+        assert ds.attrs["p0_bar"] == pytest.approx(p0_bar, rel=1e-12)
+        assert ds.attrs["vehicle_length_m"] == v.length and ds.attrs["dt_s"] == 1e-4
+        for method in ("newmark", "rk4"):
+            r = v.forced_response(
+                p0=p0_bar * v.force_scale, force=paper_force, t=ds.time.values, method=method
+            )
+            row = ds.sel(integrator=method)
+            np.testing.assert_array_equal(row["displacement"].values, r.displacement)
+            np.testing.assert_array_equal(row["slope"].values, r.slope)
+            np.testing.assert_array_equal(row["force"].values, r.force)
+            assert ds.attrs["growth_rate_1_s"] == r.growth_rate
+        if p0_bar > 100:
+            assert (
+                float(ds["measured_growth_rate"].sel(integrator="newmark"))
+                == d["summary"]["fig12_growth_rate_newmark"]
+            )
+        else:
+            rel = np.abs(
+                ds["displacement"].sel(integrator="newmark") - ds["displacement"].sel(integrator="rk4")
+            ).max()
+            scale = np.abs(ds["displacement"].sel(integrator="rk4")).max()
+            assert float(rel / scale) == pytest.approx(d["summary"]["fig11_newmark_rk4_rel_diff"], rel=1e-12)
+    with xr.open_dataset(out / "damping_paradox.nc", engine="h5netcdf") as ds:
+        ds = ds.load()
+    par = flexlv.destabilisation_paradox(v.beam)
+    np.testing.assert_array_equal(ds.zeta.values, par.zeta)
+    for k, p in par.p0.items():
+        np.testing.assert_array_equal(ds["p0cr"].sel(distribution=k).values, p)
+    assert ds.attrs["p0cr_undamped"] == par.p0_undamped and ds["p0cr"].attrs["units"] == "EI/L^2"

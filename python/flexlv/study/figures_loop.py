@@ -15,6 +15,12 @@
 and without the notch, ``fig_nichols.png`` at the loop's operating point, ``fig_ascent_margins.png``
 along the example ascent). The loop takes thrusts in N; the figures quote them in EI/L² as the
 paper does.
+
+Beside the PNGs, the data each figure is drawn from as labelled NetCDF
+(:mod:`flexlv.study.figure_data`): ``fig13_overcritical.nc``, ``fig14-16_loop_response.nc``
+(the runs without and with the adaptive notch, their bending band), ``fig_loop_linear_analysis.nc``,
+``fig_margins.nc``, ``fig_nichols.nc`` (the open-loop response at the operating point) and
+``fig_ascent_margins.nc``; each function lists its files under ``data``.
 """
 
 from __future__ import annotations
@@ -25,6 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from flexlv.control.loop import PitchLoop, bending_band
+from flexlv.study import figure_data
 
 __all__ = ["figures_closed_loop", "figures_margins"]
 
@@ -130,6 +137,30 @@ def figures_closed_loop(out_dir, loop: PitchLoop | None = None, t_end: float = 6
     ax[0].set_title(f"Closed-loop eigenvalues vs P0 (damped P0cr = {pcr:.2f}, red)")
     files["fig_loop_linear"] = _save(fig, out / "fig_loop_linear_analysis.png")
 
+    params = {**figure_data.loop_attrs(loop), "thrust_unit_n": S, "reference_rad": ref}
+    data = [
+        figure_data.write(
+            figure_data.loop_response_dataset(
+                {"none": over}, title="Fig. 13: the loop above the damped critical thrust", **params
+            ),
+            out / "fig13_overcritical.nc",
+        ),
+        figure_data.write(
+            figure_data.loop_response_dataset(
+                {"none": off, "adaptive": on},
+                title="Figs. 14-16: the loop without and with the adaptive notch",
+                band=bending_band,
+                **params,
+            ),
+            out / "fig14-16_loop_response.nc",
+        ),
+        figure_data.write(
+            figure_data.linear_analysis_dataset(
+                {"none": la_off, "adaptive": la_on}, p0cr_damped_n=pcr * S, **params
+            ),
+            out / "fig_loop_linear_analysis.nc",
+        ),
+    ]
     rms_off, rms_on = off.bending_rms(), on.bending_rms()
     f_on = on.notch_frequency
     err = np.abs(f_on / fb - 1.0)
@@ -158,6 +189,7 @@ def figures_closed_loop(out_dir, loop: PitchLoop | None = None, t_end: float = 6
         "overcritical_actuator_saturated": bool(over.saturated),
         "loop": repr(loop),
         "figures": files,
+        "data": data,
     }
 
 
@@ -176,7 +208,7 @@ def figures_margins(out_dir, loop: PitchLoop | None = None, n_p0: int = 100) -> 
     """
     import matplotlib.pyplot as plt
 
-    from flexlv.control.margins import ascent_margins, example_ascent
+    from flexlv.control.margins import _response_grid, ascent_margins, example_ascent
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -199,11 +231,38 @@ def figures_margins(out_dir, loop: PitchLoop | None = None, n_p0: int = 100) -> 
     loop.nichols(p_op * S, notch="adaptive", ax=ax[1])
     files["fig_nichols"] = _save(fig, out / "fig_nichols.png")
 
+    params = {**figure_data.loop_attrs(loop), "thrust_unit_n": S, "p0cr_damped_n": pcr * S}
+    data = [
+        figure_data.write(
+            figure_data.margins_dataset({"none": m_off, "adaptive": m_on}, **params), out / "fig_margins.nc"
+        )
+    ]
+    op = {
+        "none": loop.margins([p_op * S], notch=None),
+        "adaptive": loop.margins([p_op * S], notch="adaptive"),
+    }
+    grid = np.unique(np.concatenate([_response_grid(loop, p_op * S, m) for m in op.values()]))
+    responses = {
+        k: loop.frequency_response(
+            p_op * S,
+            grid,
+            notch=m.notch,
+            notch_frequency=None if m.notch is None else float(m.notch_frequency[0]),
+        )
+        for k, m in op.items()
+    }
+    data.append(
+        figure_data.write(
+            figure_data.frequency_response_dataset(grid, responses, op, **params), out / "fig_nichols.nc"
+        )
+    )
+
     asc = ascent_margins(example_ascent(loop.vehicle), vehicle=loop.vehicle)
     fig = plt.figure(figsize=(7, 8))
     axs = fig.subplots(3, 1, sharex=True)
     asc.plot(axs)
     files["fig_ascent_margins"] = _save(fig, out / "fig_ascent_margins.png")
+    data.append(figure_data.write(figure_data.ascent_dataset(asc, **params), out / "fig_ascent_margins.nc"))
 
     def point(m, i):
         return {
@@ -218,8 +277,7 @@ def figures_margins(out_dir, loop: PitchLoop | None = None, n_p0: int = 100) -> 
             "mode1_meets_criterion": bool(m.mode_meets_criterion[i, 0]),
         }
 
-    op_off = loop.margins([p_op * S], notch=None)
-    op_on = loop.margins([p_op * S], notch="adaptive")
+    op_off, op_on = op["none"], op["adaptive"]
     unstable_off = p0s[~m_off.stable]
     unstable_on = p0s[~m_on.stable]
     return {
@@ -232,6 +290,7 @@ def figures_margins(out_dir, loop: PitchLoop | None = None, n_p0: int = 100) -> 
             {k: _finite_or_none(v) if isinstance(v, float) else v for k, v in r.items()} for r in asc.table()
         ],
         "figures": files,
+        "data": data,
     }
 
 

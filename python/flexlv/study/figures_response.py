@@ -12,8 +12,12 @@ import numpy as np
 
 from flexlv.dynamics.paradox import destabilisation_paradox
 from flexlv.dynamics.vehicle import Vehicle
+from flexlv.study import figure_data
 
 __all__ = ["figures_time_response", "paper_force"]
+
+
+_FORCE = "F(t) = 100 sin(2t) N at the tail"
 
 
 def paper_force(t):
@@ -37,7 +41,9 @@ def figures_time_response(out_dir, vehicle: Vehicle | None = None, dt: float = 5
     -------
     dict
         ``fig11a``, ``fig11b``, ``fig12``, ``damping_paradox``: file paths; ``summary``: the
-        numbers shown (max |y| at the IMU, Newmark-RK4 difference, growth rates, P0cr values).
+        numbers shown (max |y| at the IMU, Newmark-RK4 difference, growth rates, P0cr values);
+        ``data``: the NetCDF files of the figures' data (``fig11_imu_response.nc``,
+        ``fig12_overcritical.nc``, ``damping_paradox.nc``; :mod:`flexlv.study.figure_data`).
     """
     import matplotlib
 
@@ -66,6 +72,17 @@ def figures_time_response(out_dir, vehicle: Vehicle | None = None, dt: float = 5
     p11a = out / "fig11a_imu_response.png"
     fig.savefig(p11a, dpi=130)
     plt.close(fig)
+    params = {**figure_data.vehicle_attrs(v), "force": _FORCE, "dt_s": dt}
+    data = [
+        figure_data.write(
+            figure_data.time_response_dataset(
+                {"newmark": nm, "rk4": rk},
+                title="Figs. 11a-b: IMU response below the critical force",
+                **params,
+            ),
+            out / "fig11_imu_response.nc",
+        )
+    ]
 
     diff = nm.displacement - rk.displacement
     scale = np.abs(rk.displacement).max()
@@ -117,6 +134,16 @@ def figures_time_response(out_dir, vehicle: Vehicle | None = None, dt: float = 5
     p12 = out / "fig12_overcritical.png"
     fig.savefig(p12, dpi=130)
     plt.close(fig)
+    data.append(
+        figure_data.write(
+            figure_data.time_response_dataset(
+                {"newmark": r12, "rk4": r12k},
+                title="Fig. 12: IMU response above the critical force",
+                **params,
+            ),
+            out / "fig12_overcritical.nc",
+        )
+    )
     summary.update(
         fig12_growth_rate_predicted=r12.growth_rate,
         fig12_growth_rate_newmark=r12.measured_growth_rate,
@@ -132,6 +159,7 @@ def figures_time_response(out_dir, vehicle: Vehicle | None = None, dt: float = 5
     pp = out / "damping_paradox.png"
     fig.savefig(pp, dpi=130)
     plt.close(fig)
+    data.append(figure_data.write(figure_data.paradox_dataset(par, **params), out / "damping_paradox.nc"))
     summary.update(
         p0cr_undamped=par.p0_undamped,
         **{f"p0cr_damped_limit_{k}": par.limit(k) for k in par.p0},
@@ -142,4 +170,5 @@ def figures_time_response(out_dir, vehicle: Vehicle | None = None, dt: float = 5
         "fig12": str(p12),
         "damping_paradox": str(pp),
         "summary": summary,
+        "data": data,
     }

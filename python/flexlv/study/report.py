@@ -2,7 +2,8 @@
 
 The figures are embedded as ``data:`` URIs (no external resource: no script, no font, no style
 sheet from elsewhere), every table is an HTML ``<table>``, and each figure carries a caption that
-names the figure of the paper it reproduces and the verdict of the comparison with the paper.
+names the figure of the paper it reproduces and the verdict of the comparison with the paper. A
+last table lists the NetCDF files of the figures' data (each stage's ``data`` in the summary).
 """
 
 from __future__ import annotations
@@ -475,6 +476,19 @@ def write_report(out: str | Path, summary: Mapping) -> Path:
                 _table(part, skip=("figures", "figure", "fig11a", "fig11b", "fig12", "damping_paradox"))
             )
         body.extend(_figure(p, by_name.get(p.name), summary) for p in figs)
+    data = [
+        {"stage": key.replace("_", " "), "file": name}
+        for key, part in summary.items()
+        if isinstance(part, Mapping) and isinstance(part.get("data"), (list, tuple))
+        for name in part["data"]
+    ]
+    if data:
+        body.append('<h2 id="data">The data behind the figures</h2>')
+        body.append(
+            "<p>NetCDF files beside the figures (<code>xarray.open_dataset(path)</code>): every variable "
+            "with <code>units</code> and <code>long_name</code>, the run's parameters as attributes.</p>"
+        )
+        body.append(_records_table(data))
     known = {k for k, _ in _SECTIONS} | {"versions", "elapsed_s", "flexlv_version"}
     for key, part in summary.items():  # stages added later: their numbers, as tables
         if key not in known and isinstance(part, Mapping):
