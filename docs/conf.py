@@ -146,6 +146,21 @@ def _write_api_reference() -> None:
 _write_api_reference()
 
 
+def _write_limits() -> None:
+    """docs/generated/limits.md.inc (included by checking.md): the allowed ranges read from
+    ``flexlv._core`` and the errors flexlv raises outside them, made by the flexlv being documented."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("_flexlv_limits", ROOT / "docs" / "scripts" / "limits.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    module.write(Path(__file__).with_name("generated") / "limits.md.inc")
+
+
+_write_limits()
+
+
 _BAR = re.compile(r"(?<![\\|])\|(?!\|)")
 
 

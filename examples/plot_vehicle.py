@@ -38,16 +38,23 @@ print(f"critical thrust {crit.thrust / 1e6:.2f} MN: {crit.kind} of modes {crit.m
 
 # %%
 # The pitch loop reads the structure only through ``elastic_model(p0)``: the SI modal model
-# (stiffness, damping, the modes' slope at the IMU, ...) at a thrust. The loop on this vehicle
-# uses it at every thrust it analyses; its rigid pitch coefficients follow from the vehicle's
-# length and mass.
+# (stiffness, damping, the modes' slope at the IMU, ...) at a thrust; its rigid pitch
+# coefficients follow from the vehicle's length and mass. The loop's default design is the
+# paper vehicle's (roll-off at 50 Hz): on this vehicle, whose first bending mode is at 7.3 Hz,
+# it leaves bending mode 3 (at low thrust mode 2 too) phase-stabilised with a negative margin:
+# an unstable loop. A 2 Hz roll-off and a 2 rad/s rigid bandwidth stabilise it up to close to
+# the critical thrust.
 p0 = 0.5 * crit.thrust
 em = v.elastic_model(p0, n_modes=6, damping=0.005)
 poles = em.eigenvalues()  # 1/s, of q'' + C q' + K q = b F0
 print("bending frequencies at 0.5 P0cr [Hz]:", np.round(poles.imag / (2 * np.pi), 2))
 
-loop = flexlv.PitchLoop(v, n_modes=6)
-la = loop.linear_analysis(np.linspace(0.0, 0.95, 20) * loop.critical_thrust(), notch=None)
+default = flexlv.PitchLoop(v, n_modes=6).margins([p0])
+print("default design: stable", default.stable[0], "mode margins", np.round(default.mode_margin[0, :3], 1))
+loop = flexlv.PitchLoop(v, n_modes=6, rolloff_hz=2.0, bandwidth=2.0)
+p_cr = loop.critical_thrust()  # damped, N
+la = loop.linear_analysis(np.linspace(0.0, 1.0, 21) * p_cr, notch=None)
+print(f"redesigned loop: unstable from {la.unstable_from() / p_cr:.2f} of the critical thrust")
 la.plot()
 plt.show()
 
