@@ -189,7 +189,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     parser.add_argument("--version", action="version", version=f"flexlv {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
-    p = sub.add_parser("paper", help="reproduce the whole study (figures, summary.json, summary.md)")
+    p = sub.add_parser(
+        "paper",
+        help="reproduce the whole study (figures and their data, summary.json, summary.md, report.html)",
+    )
     p.add_argument("--out", default="out/paper", help="output folder (default: out/paper)")
     p.add_argument("--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=_cmd_paper)

@@ -25,6 +25,7 @@ if TYPE_CHECKING:
     from flexlv.dynamics.response import TimeResponse
 
 __all__ = [
+    "sweep_dataset",
     "time_response_dataset",
     "paradox_dataset",
     "loop_response_dataset",
@@ -104,6 +105,47 @@ def _padded(arrays: Sequence[np.ndarray], n: int) -> np.ndarray:
         a = np.asarray(a, dtype=float)
         out[i, : a.shape[0]] = a
     return out
+
+
+def sweep_dataset(sweep, *, title: str, l1: float, kr: float, ks: float, **attrs):
+    """The frequencies of a :class:`flexlv.FrequencySweep` versus the follower force: real and
+    imaginary parts of ``omega/omega_1(0)`` per mode (a complex pair marks flutter), the
+    configuration and the critical force as attributes."""
+    import xarray as xr
+
+    w = np.asarray(sweep.frequencies)
+    c = sweep.critical
+    crit = {}
+    if c is not None:
+        crit = {
+            "p0cr": c.p0,
+            "critical_kind": c.kind,
+            "critical_modes": " ".join(str(m) for m in c.modes),
+            "critical_frequency": c.frequency,
+        }
+    return xr.Dataset(
+        {
+            "frequency_real": (
+                ("p0", "mode"),
+                w.real,
+                {"long_name": "real part of the frequency", "units": "omega_1(0)"},
+            ),
+            "frequency_imag": (
+                ("p0", "mode"),
+                w.imag,
+                {"long_name": "imaginary part of the frequency (non-zero: flutter)", "units": "omega_1(0)"},
+            ),
+        },
+        coords={
+            "p0": (
+                "p0",
+                np.asarray(sweep.p0, dtype=float),
+                {"long_name": "follower force", "units": "EI/L^2"},
+            ),
+            "mode": ("mode", np.arange(1, w.shape[1] + 1, dtype=np.int16), {"long_name": "mode (1-based)"}),
+        },
+        attrs=_attrs(title=title, l1=l1, kr=kr, ks=ks, flexlv_version=flexlv.__version__, **crit, **attrs),
+    )
 
 
 def time_response_dataset(runs: Mapping[str, TimeResponse], *, title: str, **attrs):

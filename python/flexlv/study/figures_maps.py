@@ -66,10 +66,21 @@ def _sweep_axes(ax, sweep, n_show: int, label: str = "", ls: str = "-"):
     ax.grid(True, alpha=0.3)
 
 
-def _frequency_figures(out: Path, n_modes: int) -> list:
+def _sweep_data(
+    out: Path, name: str, sweep, l1: float, kr: float, ks: float, title: str, n_modes: int
+) -> str:
+    from flexlv.study import figure_data
+
+    ds = figure_data.sweep_dataset(sweep, title=title, l1=l1, kr=kr, ks=ks, n_modes=n_modes)
+    return figure_data.write(ds, out / name)
+
+
+def _frequency_figures(out: Path, n_modes: int) -> tuple[list, list]:
+    """Figs. 4-6 (PNG) and the sweeps they show (NetCDF); returns (figure files, data files)."""
     import matplotlib.pyplot as plt
 
     files = []
+    data: list[str] = []  # one NetCDF file per sweep
     # Fig. 4
     s = frequency_sweep(0.4, 1e4, 100.0, n_modes=n_modes)
     fig, ax = plt.subplots(figsize=(7, 4.5))
@@ -77,6 +88,7 @@ def _frequency_figures(out: Path, n_modes: int) -> list:
     ax.set_title(r"Fig. 4: $\bar L_1$ = 0.4, $\bar k_r$ = 1e4, $\bar k_s$ = 100")
     ax.legend(fontsize="small", loc="upper right")
     files.append(_save(fig, out / "fig4_frequencies_l1_0.4.png"))
+    data.append(_sweep_data(out, "fig4_frequencies.nc", s, 0.4, 1e4, 100.0, "Fig. 4", n_modes))
     # Fig. 5: two sets
     fig, ax = plt.subplots(figsize=(7, 4.5))
     sa = frequency_sweep(0.8, 1.0, 1e4, n_modes=n_modes)
@@ -89,6 +101,8 @@ def _frequency_figures(out: Path, n_modes: int) -> list:
     ax.set_title(r"Fig. 5: $\bar L_1$ = 0.8, $\bar k_s$ = 1e4, $\bar k_r$ = 1 (solid) and 1e4 (dashed)")
     ax.legend(fontsize="x-small", loc="upper right")
     files.append(_save(fig, out / "fig5_frequencies_l1_0.8.png"))
+    data.append(_sweep_data(out, "fig5_frequencies_kr1.nc", sa, 0.8, 1.0, 1e4, "Fig. 5, kr = 1", n_modes))
+    data.append(_sweep_data(out, "fig5_frequencies_kr1e4.nc", sb, 0.8, 1e4, 1e4, "Fig. 5, kr = 1e4", n_modes))
     # Fig. 6
     s6 = frequency_sweep(0.8, 200.0, 600.0, n_modes=n_modes)
     fig, ax = plt.subplots(figsize=(7, 4.5))
@@ -96,7 +110,8 @@ def _frequency_figures(out: Path, n_modes: int) -> list:
     ax.set_title(r"Fig. 6: $\bar L_1$ = 0.8, $\bar k_r$ = 200, $\bar k_s$ = 600")
     ax.legend(fontsize="small", loc="upper right")
     files.append(_save(fig, out / "fig6_frequencies_l1_0.8_kr200_ks600.png"))
-    return files
+    data.append(_sweep_data(out, "fig6_frequencies.nc", s6, 0.8, 200.0, 600.0, "Fig. 6", n_modes))
+    return files, data
 
 
 _DPI = {"dpi": 110}
@@ -163,7 +178,9 @@ def figures_stability(
         ``cases`` (P0cr, kind, modes, ω̄ of the paper's configurations at N and at ``n_high``),
         ``counts_per_l1`` (configurations of each instability type on the paper grid),
         ``p0cr_range_per_l1``, ``convergence`` (per l1: fraction off by more than 1 %, max
-        relative difference, type changes), ``figures`` (file names), ``seconds``.
+        relative difference, type changes), ``figures`` (file names), ``data`` (the NetCDF files
+        beside them: the sweeps of Figs. 4-6, the map of Figs. 7-10, the two convergence maps),
+        ``seconds``.
     """
     import matplotlib
 
@@ -172,7 +189,7 @@ def figures_stability(
     _DPI["dpi"] = as_int("dpi", dpi, 10, 1000)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    files = _frequency_figures(out, n_modes)
+    files, sweeps = _frequency_figures(out, n_modes)
     m = stability_map(PAPER_L1, PAPER_KR, PAPER_KS, n_modes=n_modes, progress=progress)
     for i, (fig_no, l1) in enumerate(zip((7, 8, 9, 10), PAPER_L1)):
         files.append(_save(m.plot(l1_index=i), out / f"fig{fig_no}_p0cr_l1_{l1:g}.png"))
@@ -211,7 +228,7 @@ def figures_stability(
             "per_l1": conv.summary(0.01),
         },
         "figures": files,
-        "data": sorted(data),
+        "data": sweeps + sorted(data),
     }
     summary["seconds"] = round(time.perf_counter() - t0, 2)
     if progress:
