@@ -68,8 +68,9 @@ def test_closed_loop_data_are_the_simulated_runs(closed_loop):
     assert list(ds.notch.values) == ["none", "adaptive"]
     assert ds.attrs["p0_n"] == pytest.approx(s["loop_p0"] * S, rel=1e-12)
     assert ds.attrs["loop"] == repr(loop) and ds.attrs["fs_hz"] == loop.fs
+    runs = {}
     for label, notch in (("none", None), ("adaptive", "adaptive")):
-        r = loop.simulate(ds.attrs["p0_n"], t_end=6.0, notch=notch, reference=ref)
+        r = runs[label] = loop.simulate(ds.attrs["p0_n"], t_end=6.0, notch=notch, reference=ref)
         row = ds.sel(notch=label)
         np.testing.assert_array_equal(ds.time.values[: r.time.size], r.time)
         for name in ("delta", "delta_cmd", "theta", "theta_b", "theta_t", "rate_t", "deflection"):
@@ -83,8 +84,8 @@ def test_closed_loop_data_are_the_simulated_runs(closed_loop):
                 s["frequency_estimate_final_hz"], rel=1e-12
             )
     # the RMS the summary quotes comes from the stored actuator deflection
-    back = loop.simulate(ds.attrs["p0_n"], t_end=6.0, notch=None, reference=ref)
-    assert back.bending_rms() == pytest.approx(s["actuator_bending_rms_without_rad"], rel=1e-12)
+    assert runs["none"].bending_rms() == pytest.approx(s["actuator_bending_rms_without_rad"], rel=1e-12)
+    assert runs["adaptive"].bending_rms() == pytest.approx(s["actuator_bending_rms_with_rad"], rel=1e-12)
 
     over = _open(out / "fig13_overcritical.nc")
     r = loop.simulate(s["overcritical_p0"] * S, t_end=2.0, notch=None, reference=ref)
