@@ -135,6 +135,15 @@ def _write_api_reference() -> None:
         "   paper.write_outputs",
         "   paper.versions",
         "   report.write_report",
+        "   figure_data.sweep_dataset",
+        "   figure_data.time_response_dataset",
+        "   figure_data.paradox_dataset",
+        "   figure_data.loop_response_dataset",
+        "   figure_data.linear_analysis_dataset",
+        "   figure_data.margins_dataset",
+        "   figure_data.frequency_response_dataset",
+        "   figure_data.ascent_dataset",
+        "   figure_data.write",
         "",
     ]
     text = "\n".join(lines)
