@@ -225,3 +225,17 @@ def test_tracking_study_for_the_paper_run(tmp_path):
     assert (tmp_path / "notch_tracking.png").stat().st_size > 10_000
     with pytest.raises(ValueError, match="^f "):
         tracking_study(f=450.0)
+
+
+def test_tracking_study_refuses_a_tone_the_notch_cannot_resolve():
+    """A denormal tone made every relative error inf; the floor fs*1e-4 is a ValueError naming f,
+    and just above it every number of the study is finite."""
+    import math
+
+    from flexlv.control.notch import tracking_study
+
+    for f in (5e-324, 1e-300, 0.99e-4 * 200.0):
+        with pytest.raises(ValueError, match=r"^f = .*fs\*1e-4 <= f"):
+            tracking_study(fs=200.0, f=f, bandwidth=4.0)
+    s = tracking_study(fs=200.0, f=1.01e-4 * 200.0, bandwidth=4.0)
+    assert all(math.isfinite(v) for v in s.values() if isinstance(v, float))

@@ -425,7 +425,7 @@ def tracking_study(
     out : path, optional
         Folder for ``notch_tracking.png`` (created); no figure if omitted.
     fs, f, bandwidth, forgetting : float
-        Sample rate ``0 < fs <= 1e4`` Hz, tone frequency ``0 < f < fs/2.4`` Hz, notch width
+        Sample rate ``0 < fs <= 1e4`` Hz, tone frequency ``fs*1e-4 <= f < fs/2.4`` Hz, notch width
         ``0 < bandwidth < fs/2`` Hz and RLS forgetting factor ``0 < forgetting < 1``.
     seed : int
         Seed of the noise, ``0 <= seed < 2**63``.
@@ -442,8 +442,11 @@ def tracking_study(
         raise TypeError(f"out must be a folder path (str or pathlib.Path) or None, got {out!r}")
     if not fs <= 1e4:
         raise ValueError(f"fs = {fs} is out of range; allowed: 0 < fs <= 1e4 Hz (120 s of samples are run)")
-    if not f < fs / 2.4:
-        raise ValueError(f"f = {f} is out of range; allowed: 0 < f < fs/2.4 (the step goes to 1.2 f)")
+    if not fs * 1e-4 <= f < fs / 2.4:
+        raise ValueError(
+            f"f = {f} is out of range; allowed: fs*1e-4 <= f < fs/2.4 (the step goes to 1.2 f; below "
+            "fs*1e-4 the notch coefficient -cos(2 pi f/fs) no longer resolves f to its relative errors)"
+        )
     rng = np.random.default_rng(seed)
     sigma = math.sqrt(0.05)  # 10 dB SNR for a unit tone
 
