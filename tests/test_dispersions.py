@@ -120,7 +120,7 @@ def test_same_result_whatever_the_executor_and_chunking(reference):
 
 
 def test_a_cluster_that_does_not_answer_fails_fast(monkeypatch):
-    from flexlv.dispersions import run
+    from flexlv import _work as run
 
     monkeypatch.setattr(run, "CLUSTER_TIMEOUT", 0.5)
     t = time.perf_counter()

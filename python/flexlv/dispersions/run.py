@@ -17,13 +17,13 @@ Stable means every closed-loop eigenvalue of the sampled loop inside the unit ci
 ``max |z| < 1``; the worst growth rate is ``Re(fs ln z)`` of the largest ``|z|`` and its frequency
 ``|Im(fs ln z)| / 2 pi``.
 
-Work is cut into chunks of consecutive samples. Each sample depends only on its own factors, so
+Work is cut into chunks of consecutive samples, run, checkpointed and interrupted by
+:mod:`flexlv._work` (as the stability maps are). Each sample depends only on its own factors, so
 the dataset is the same, bit for bit, whatever the executor, the chunking or a resume.
 """
 
 from __future__ import annotations
 
-import concurrent.futures as cf
 import hashlib
 import json
 import logging
@@ -33,8 +33,9 @@ import time
 
 import numpy as np
 
-from flexlv._progress import Progress, check_progress
+from flexlv._progress import check_progress
 from flexlv._validate import as_finite_float, as_int, as_real_array
+from flexlv._work import GridWork, check_checkpoint, check_executor, run_grid
 from flexlv.dispersions.parameters import PARAMETERS, SAMPLING, check_parameters, describe, draw_factors
 
 __all__ = ["dispersions", "compute_samples", "NOTCHES", "loop_spec", "critical_thrust"]
@@ -43,10 +44,11 @@ log = logging.getLogger(__name__)
 
 #: The notch options and their meaning.
 NOTCHES = ("none", "fixed", "adaptive")
-#: Samples per chunk by default.
+#: Samples per chunk on an executor by default (in this process the chunks adapt to last about
+#: ``flexlv._work.CHUNK_SECONDS``).
 DEFAULT_CHUNK_SIZE = 8
-#: Seconds a Dask cluster has to show one worker before the run fails.
-CLUSTER_TIMEOUT = 5.0
+#: Most samples per chunk in this process.
+MAX_CHUNK_SIZE = 256
 #: Largest n_samples * len(p0s) * len(notches) accepted (a bound on the result's memory).
 MAX_CASES = 10**8
 _RIGID = ("a1", "a2", "a3", "a4", "a5", "a6", "b1", "b2")
@@ -308,50 +310,6 @@ def _check_notches(notches) -> tuple:
     return out
 
 
-def _check_executor(executor):
-    """None, a concurrent.futures.Executor, a distributed.Client or a scheduler address."""
-    if executor is None:
-        return None, None
-    if isinstance(executor, str):
-        if not executor.startswith(("tcp://", "tls://", "inproc://", "ucx://", "ws://", "wss://")):
-            raise ValueError(
-                f"executor = {executor!r} is not a Dask scheduler address (tcp://host:port) nor an Executor"
-            )
-        from distributed import Client
-
-        try:
-            client = Client(executor, timeout=CLUSTER_TIMEOUT)
-        except (OSError, TimeoutError) as exc:
-            raise TimeoutError(
-                f"executor: the Dask scheduler at {executor} did not answer within "
-                f"{CLUSTER_TIMEOUT:g} s ({type(exc).__name__})"
-            ) from None
-        return _dask_executor(client), client
-    if callable(getattr(executor, "get_executor", None)) and callable(
-        getattr(executor, "wait_for_workers", None)
-    ):
-        return _dask_executor(executor), None
-    if callable(getattr(executor, "submit", None)):
-        return executor, None
-    raise TypeError(
-        f"executor must be a concurrent.futures.Executor or a distributed.Client, got {executor!r}"
-    )
-
-
-def _dask_executor(client):
-    try:
-        client.wait_for_workers(1, timeout=CLUSTER_TIMEOUT)
-    except (OSError, TimeoutError) as exc:
-        raise TimeoutError(
-            f"executor: the Dask cluster {getattr(client, 'scheduler', client)} has no worker answering "
-            f"within {CLUSTER_TIMEOUT:g} s ({type(exc).__name__}: {exc})"
-        ) from None
-    return client.get_executor()
-
-
-# ----------------------------------------------------------------------------------------------
-# progress
-# ----------------------------------------------------------------------------------------------
 # ----------------------------------------------------------------------------------------------
 # the public entry point
 # ----------------------------------------------------------------------------------------------
@@ -394,9 +352,11 @@ def dispersions(
         Seed of the sampling plan, ``0 <= seed < 2**63``.
     executor : None, concurrent.futures.Executor, distributed.Client or str
         ``None``: in this process on all cores (threads; the core releases the GIL). An Executor
-        (thread or process pool), a ``distributed.Client`` or a scheduler address
-        ``"tcp://host:port"``: the chunks run there (flexlv must be importable on its workers).
-        A cluster with no worker answering within 5 s fails with ``TimeoutError``.
+        (thread or process pool, ``distributed.Client.get_executor()``), a
+        ``distributed.Client`` or a scheduler address ``"tcp://host:port"`` (a client opened and
+        closed by this call): the chunks run there (flexlv must be importable on its workers).
+        A scheduler that does not answer, or a cluster with no worker answering, within 5 s
+        (``flexlv._work.CLUSTER_TIMEOUT``) fails with ``TimeoutError``.
     checkpoint : path-like, optional
         File to which each finished chunk is appended; a rerun with the same arguments computes
         only the missing samples (a file written for other arguments raises ``ValueError``).
@@ -408,7 +368,9 @@ def dispersions(
     t_end : float
         Length of the adaptive-notch simulation, s, ``0 < t_end <= 60``.
     chunk_size : int, optional
-        Samples per chunk (default 8), ``1 <= chunk_size <= 10**6``.
+        Samples per chunk, ``1 <= chunk_size <= 10**6``. Default: with an executor 8; in this
+        process the chunks adapt to last about 0.2 s (``flexlv._work.CHUNK_SECONDS``), so that
+        Ctrl-C stops the run within a fraction of a second.
 
     Returns
     -------
@@ -424,9 +386,14 @@ def dispersions(
     ------
     ValueError, TypeError
         Any bad argument, before any work (and before a checkpoint file is created).
+    TimeoutError
+        A Dask scheduler or cluster that does not answer (see ``executor``), before the
+        checkpoint file is opened.
     KeyboardInterrupt
-        Ctrl-C: the running chunks are abandoned within about a second; the finished ones are
-        in the checkpoint file.
+        On Ctrl-C, within a fraction of a second, after every chunk finished by then was
+        checkpointed (the running ones are abandoned). Any other exception (a failed executor
+        task, a raising ``progress``) is re-raised after the running chunks finished and every
+        finished chunk was checkpointed.
     """
     import flexlv
 
@@ -442,66 +409,56 @@ def dispersions(
     if not isinstance(sampling, str) or sampling not in SAMPLING:
         raise ValueError(f"sampling = {sampling!r} is not a sampling plan; allowed: {', '.join(SAMPLING)}")
     t_end = as_finite_float("t_end", t_end, 0.0, 60.0, "0 < t_end <= 60 s", open_lo=True)
-    cs = DEFAULT_CHUNK_SIZE if chunk_size is None else as_int("chunk_size", chunk_size, 1, 10**6)
+    cs = None if chunk_size is None else as_int("chunk_size", chunk_size, 1, 10**6)
+    check_executor(executor)
     check_progress(progress)
     if n * p0.size * len(nt) > MAX_CASES:
         raise ValueError(
             f"n_samples * len(p0s) * len(notches) = {n * p0.size * len(nt)} is out of range; "
             f"allowed: <= {MAX_CASES}"
         )
-    if checkpoint is not None and not isinstance(checkpoint, (str, os.PathLike)):
-        raise TypeError(f"checkpoint must be a file path or None, got {checkpoint!r}")
+    ckpt_path = check_checkpoint(checkpoint)
     factors = draw_factors(params, n, seed, sampling)
     names = tuple(params)
     _check_samples(spec, names, factors)
     nominal = _build_loop(spec, {})
     f_nom = np.array([nominal.bending_frequency(_p0_arg(nominal, float(p))) for p in p0])
-    pool, own_client = _check_executor(executor)
+    args = (p0, nt, f_nom, t_end)
 
-    out = _empty(n, p0.size, len(nt))
-    done = np.zeros(n, dtype=bool)
-    ckpt = None
-    if checkpoint is not None:
-        from flexlv._checkpoint import Checkpoint
+    def arguments(s: int, e: int) -> tuple:
+        return (spec, names, factors[s:e].copy(), *args)
 
-        key = _key(spec, names, factors, p0, nt, t_end)
-        header = {
-            "key": key,
-            "shape": [n, int(p0.size), len(nt)],
-            "n_modes": spec["loop"]["n_modes"],
-            "flexlv_version": flexlv.__version__,
-            "kind": "dispersions",
-        }
-        ckpt = Checkpoint(checkpoint, header)
-        for start, count, arrays in ckpt.records:
-            _store(out, done, start, count, arrays)
-    resumed = int(done.sum())
-    tasks = _tasks(done, cs)
-    bar = Progress(progress, n, resumed, unit="sample", desc="dispersions")
-
-    def finish(s: int, e: int, arrays: dict) -> None:
-        _store(out, done, s, e - s, arrays)
-        if ckpt is not None:
-            ckpt.append(s, e - s, arrays)
-        bar.update(e - s)
-
-    args = (spec, names)
-    rest = (p0, nt, f_nom, t_end)
+    template = _empty(1, p0.size, len(nt))
+    work = GridWork(
+        compute=compute_samples,
+        arguments=arguments,
+        total=n,
+        fields={k: "U" if v.dtype.kind == "U" else v.dtype.str for k, v in template.items()},
+        fill={k: v.flat[0] for k, v in template.items()},
+        shapes={k: v.shape[1:] for k, v in template.items()},
+    )
+    header = {
+        "key": _key(spec, names, factors, p0, nt, t_end),
+        "shape": [n, int(p0.size), len(nt)],
+        "n_modes": spec["loop"]["n_modes"],
+        "flexlv_version": flexlv.__version__,
+        "kind": "dispersions",
+    }
     started = time.perf_counter()
-    try:
-        if pool is None:
-            workers = max(1, min(os.cpu_count() or 1, len(tasks)))
-            with_pool = cf.ThreadPoolExecutor(max_workers=workers, thread_name_prefix="flexlv-dispersions")
-            try:
-                _run(with_pool, tasks, args, factors, rest, finish)
-            finally:
-                with_pool.shutdown(wait=False, cancel_futures=True)
-        else:
-            _run(pool, tasks, args, factors, rest, finish)
-    finally:
-        bar.close()
-        if own_client is not None:
-            own_client.close()
+    run = run_grid(
+        work,
+        executor=executor,
+        progress=progress,
+        checkpoint=ckpt_path,
+        header=header,
+        chunk_size=cs,
+        max_chunk=MAX_CHUNK_SIZE,
+        executor_chunk=DEFAULT_CHUNK_SIZE,
+        threads=os.cpu_count() or 1,
+        unit="sample",
+        desc="dispersions",
+    )
+    out, resumed = run.arrays, run.resumed
     log.info("dispersions: %d samples (%d resumed) in %.2f s", n, resumed, time.perf_counter() - started)
     return _dataset(out, params, names, factors, p0, nt, spec, seed, sampling, t_end, f_nom, resumed)
 
@@ -566,52 +523,6 @@ def _empty(n: int, n_p: int, n_n: int) -> dict:
         | margins
         | {"failed": np.zeros(n, dtype=bool), "error": np.full(n, "", dtype="<U200")}
     )
-
-
-def _store(out: dict, done: np.ndarray, start: int, count: int, arrays: dict) -> None:
-    sl = slice(start, start + count)
-    if start < 0 or start + count > done.size:
-        raise ValueError(f"checkpoint: a record covers samples {start}..{start + count - 1} outside the run")
-    for k, v in out.items():
-        a = arrays.get(k)
-        if a is None or a.shape != (count,) + v.shape[1:] or a.dtype.kind != v.dtype.kind:
-            raise ValueError(f"checkpoint: the record at sample {start} has a malformed {k!r} array")
-        v[sl] = a
-    done[sl] = True
-
-
-def _tasks(done: np.ndarray, chunk_size: int) -> list[tuple[int, int]]:
-    """Runs of not-done samples, cut at multiples of ``chunk_size``."""
-    out: list[tuple[int, int]] = []
-    for c0 in range(0, done.size, chunk_size):
-        c1 = min(done.size, c0 + chunk_size)
-        idx = np.flatnonzero(~done[c0:c1])
-        if idx.size:
-            edges = np.flatnonzero(np.diff(idx) > 1)
-            starts = np.concatenate(([0], edges + 1))
-            stops = np.concatenate((edges + 1, [idx.size]))
-            out.extend((c0 + int(idx[a]), c0 + int(idx[b - 1]) + 1) for a, b in zip(starts, stops))
-    return out
-
-
-def _run(pool, tasks, args, factors, rest, finish) -> None:
-    """Submit every chunk and store each as it completes; Ctrl-C or an error cancels the rest
-    at once (waiting in short slices so that the signal is seen within a fraction of a second)."""
-    spec, names = args
-    futures: dict = {}
-    try:
-        for s, e in tasks:
-            futures[pool.submit(compute_samples, spec, names, factors[s:e].copy(), *rest)] = (s, e)
-        pending = set(futures)
-        while pending:
-            finished, pending = cf.wait(pending, timeout=0.2, return_when=cf.FIRST_COMPLETED)
-            for f in finished:
-                s, e = futures[f]
-                finish(s, e, f.result())
-    except BaseException:
-        for f in futures:
-            f.cancel()
-        raise
 
 
 def _dataset(out, params, names, factors, p0, notches, spec, seed, sampling, t_end, f_nom, resumed):

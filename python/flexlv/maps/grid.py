@@ -6,11 +6,11 @@ what :meth:`flexlv.RitzModel.critical_force` returns for that configuration (sam
 
 The grid is cut into chunks of consecutive configurations (C order over ``(l1, kr, ks)``). Each
 chunk runs in parallel inside the Rust core (rayon, GIL released); with ``executor=`` the chunks go
-to any :class:`concurrent.futures.Executor` instead — a Dask ``distributed.Client``'s
-``get_executor()`` is the supported cluster engine. Finished chunks are appended to a checkpoint
-file, so an interrupted sweep rerun with the same arguments computes only what is missing. The
-chunking, executors, checkpoint and Ctrl-C handling are :mod:`flexlv.maps._chunks`, shared with
-:func:`flexlv.vehicle_stability_map`.
+to any :class:`concurrent.futures.Executor` instead — Dask distributed (a ``Client``, its
+``get_executor()`` or a scheduler address) is the supported cluster engine. Finished chunks are
+appended to a checkpoint file, so an interrupted sweep rerun with the same arguments computes only
+what is missing. The chunking, executors, checkpoint and Ctrl-C handling are :mod:`flexlv._work`,
+shared with :func:`flexlv.vehicle_stability_map` and :func:`flexlv.dispersions`.
 
 Examples
 --------
@@ -42,7 +42,7 @@ import flexlv
 from flexlv import _core
 from flexlv._progress import check_progress
 from flexlv._validate import as_finite_float, as_int, as_real_array
-from flexlv.maps._chunks import (
+from flexlv._work import (
     CHUNK_SECONDS,
     DEFAULT_CHUNK_SIZE,
     GridWork,
@@ -155,7 +155,7 @@ def _map_key(l1, kr, ks, n_modes: int, n_monitor: int) -> str:
 
 def _record_values_problem(arrays: dict, n_modes: int) -> str | None:
     """Why a checkpoint record's values cannot be used (its shapes and dtypes are checked by
-    :func:`flexlv.maps._chunks.run_grid`)."""
+    :func:`flexlv._work.run_grid`)."""
     if not np.isin(arrays["kind"], list(KIND_NAMES)).all():
         return "unknown outcome codes"
     for m in ("mode_a", "mode_b"):
@@ -190,7 +190,7 @@ def stability_map(
     ks,
     n_modes: int = 8,
     n_monitor: int = _core.DEFAULT_N_MONITOR,
-    executor: cf.Executor | None = None,
+    executor: cf.Executor | str | None = None,
     progress="auto",
     checkpoint=None,
     chunk_size: int | None = None,
@@ -209,10 +209,13 @@ def stability_map(
         Ritz modes N (paper: 8), ``1 <= n_modes <= MAX_MODES`` (100).
     n_monitor : int, optional
         Monitored frequencies (paper: 4), ``1 <= n_monitor <= n_modes``.
-    executor : concurrent.futures.Executor, optional
+    executor : concurrent.futures.Executor, distributed.Client or str, optional
         Where the chunks run. ``None`` (default): in this process, each chunk parallel in the
         Rust core. Any executor with ``submit`` works (thread/process pools,
-        ``distributed.Client(...).get_executor()``); flexlv must be importable on its workers.
+        ``distributed.Client(...).get_executor()``), as do a ``distributed.Client`` and a Dask
+        scheduler address ``"tcp://host:port"`` (a client opened and closed by this call); flexlv
+        must be importable on the workers. A scheduler that does not answer, or a cluster with no
+        worker, within ``flexlv._work.CLUSTER_TIMEOUT`` (5 s) raises ``TimeoutError``.
     progress : bool, "auto" or callable, optional
         A tqdm bar (``True``; ``"auto"``: only when stderr is a terminal), nothing (``False``),
         or a callable ``progress(n_done, n_total)`` called after each finished chunk (counts in
@@ -238,6 +241,14 @@ def stability_map(
     ValueError, TypeError
         Bad axes (not 1-D, empty, non-finite, out of the core's range) or options, before any
         work starts and before the checkpoint file is created.
+    TimeoutError
+        A Dask scheduler that does not answer, or a cluster with no worker (see ``executor``),
+        before the checkpoint file is opened.
+    KeyboardInterrupt
+        On Ctrl-C, within a fraction of a second, after every chunk finished by then was
+        checkpointed (the running ones are abandoned). Any other exception (a failed executor
+        task, a raising ``progress``) is re-raised after the running chunks finished and every
+        finished chunk was checkpointed.
     """
     a1, ar, as_, n, nm, cs = check_map_arguments(l1, kr, ks, n_modes, n_monitor, chunk_size)
     check_executor(executor)

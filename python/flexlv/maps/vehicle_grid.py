@@ -9,7 +9,7 @@ cs``, ``point_masses[i].x | mass | inertia``. Every entry is what
 ``damping`` ratios and the joint dashpots).
 
 The chunking, the executors (thread and process pools, Dask), the checkpoint and resume and the
-Ctrl-C handling are those of :func:`flexlv.stability_map` (:mod:`flexlv.maps._chunks`): chunks of
+Ctrl-C handling are those of :func:`flexlv.stability_map` (:mod:`flexlv._work`): chunks of
 consecutive grid points (C order over the parameters) of about 0.2 s each in this process, every
 finished chunk appended to the checkpoint, so an interrupted map rerun with the same arguments
 computes only what is missing.
@@ -43,14 +43,14 @@ import flexlv
 from flexlv import _core
 from flexlv._progress import check_progress
 from flexlv._validate import as_finite_float, as_int
-from flexlv.dynamics.vehicle import Joint, PointMass, Segment, Vehicle, _damping_list
-from flexlv.maps._chunks import (
+from flexlv._work import (
     DEFAULT_CHUNK_SIZE,
     GridWork,
     check_checkpoint,
     check_executor,
     run_grid,
 )
+from flexlv.dynamics.vehicle import Joint, PointMass, Segment, Vehicle, _damping_list
 
 __all__ = [
     "MAX_VEHICLE_MAP_POINTS",
@@ -622,7 +622,7 @@ def vehicle_stability_map(
     n_monitor: int = _core.DEFAULT_N_MONITOR,
     damping=None,
     p0_max: float | None = None,
-    executor: cf.Executor | None = None,
+    executor: cf.Executor | str | None = None,
     progress="auto",
     checkpoint=None,
     chunk_size: int | None = None,
@@ -646,7 +646,8 @@ def vehicle_stability_map(
         Searched thrust limit in N (default: the core's, in units of EI_ref/L² of each point).
     executor, progress, checkpoint, chunk_size
         As for :func:`flexlv.stability_map`: where the chunks run (``None``: in this process;
-        the core releases the GIL, so a ``ThreadPoolExecutor`` runs them in parallel), a tqdm bar
+        the core releases the GIL, so a ``ThreadPoolExecutor`` runs them in parallel; a Dask
+        ``distributed.Client``, its ``get_executor()`` or a scheduler address), a tqdm bar
         or a callback ``progress(n_done, n_total)``, a checkpoint file (resumed when written for
         the same arguments, refused when for others), points per chunk.
 
@@ -661,8 +662,13 @@ def vehicle_stability_map(
         Before any work and before the checkpoint file is created: a bad path, values (not 1-D
         real and finite, empty) or option, or a grid value the vehicle rejects (a point mass
         moved off the vehicle, a joint spring out of range, ...), naming the parameter.
+    TimeoutError
+        A Dask scheduler that does not answer, or a cluster with no worker, within 5 s.
     KeyboardInterrupt
-        On Ctrl-C (within a fraction of a second), after every finished chunk was checkpointed.
+        On Ctrl-C, within a fraction of a second, after every chunk finished by then was
+        checkpointed (the running ones are abandoned). Any other exception (a failed executor
+        task, a raising ``progress``) is re-raised after the running chunks finished and every
+        finished chunk was checkpointed.
     """
     if not isinstance(vehicle, Vehicle):
         raise TypeError(f"vehicle must be a flexlv.Vehicle, got {type(vehicle).__name__}")
