@@ -206,6 +206,10 @@ def _connected(executor) -> Iterator[cf.Executor | None]:
                 f"executor: the Dask scheduler at {executor} did not answer within "
                 f"{CLUSTER_TIMEOUT:g} s ({type(exc).__name__})"
             ) from None
+        except (ValueError, TypeError) as exc:
+            raise ValueError(
+                f"executor = {executor!r} is not a usable Dask scheduler address: {exc}"
+            ) from None
         try:
             _wait_for_a_worker(client)
             yield client.get_executor()

@@ -356,7 +356,7 @@ def dispersions(
         ``distributed.Client`` or a scheduler address ``"tcp://host:port"`` (a client opened and
         closed by this call): the chunks run there (flexlv must be importable on its workers).
         A scheduler that does not answer, or a cluster with no worker answering, within 5 s
-        (``flexlv._work.CLUSTER_TIMEOUT``) fails with ``TimeoutError``.
+        fails with ``TimeoutError``.
     checkpoint : path-like, optional
         File to which each finished chunk is appended; a rerun with the same arguments computes
         only the missing samples (a file written for other arguments raises ``ValueError``).
@@ -369,8 +369,8 @@ def dispersions(
         Length of the adaptive-notch simulation, s, ``0 < t_end <= 60``.
     chunk_size : int, optional
         Samples per chunk, ``1 <= chunk_size <= 10**6``. Default: with an executor 8; in this
-        process the chunks adapt to last about 0.2 s (``flexlv._work.CHUNK_SECONDS``), so that
-        Ctrl-C stops the run within a fraction of a second.
+        process the chunks adapt to last about 0.2 s, so that Ctrl-C stops the run within a
+        fraction of a second.
 
     Returns
     -------
