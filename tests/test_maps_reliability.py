@@ -134,7 +134,7 @@ def test_unreachable_scheduler_fails_fast_with_a_clear_message(tmp_path, capsys)
     )
     took = time.monotonic() - t0
     err = capsys.readouterr().err
-    assert rc == 2 and "scheduler" in err and "no Dask scheduler answered" in err
+    assert rc == 3 and "tcp://127.0.0.1:9" in err and "did not answer within" in err
     assert took < 5.0, f"{took:.1f} s"
 
 

@@ -71,7 +71,7 @@ FIRST_CHUNK_SIZE = 8
 #: Longest wait for a chunk before the waiting thread looks at signals again, s.
 WAIT_SECONDS = 0.2
 #: Seconds a Dask scheduler has to answer, and a Dask cluster to show one worker.
-CLUSTER_TIMEOUT = 5.0
+CLUSTER_TIMEOUT = 3.0
 #: Address schemes of a Dask scheduler.
 SCHEDULER_SCHEMES = ("tcp://", "tls://", "inproc://", "ucx://", "ws://", "wss://")
 

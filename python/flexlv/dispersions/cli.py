@@ -204,16 +204,12 @@ def run(args: argparse.Namespace) -> int:
     out.mkdir(parents=True, exist_ok=True)
     kwargs = cfg["kwargs"]
     ckpt = None if args.no_checkpoint else out / ".checkpoint.flexlv"
-    try:
-        ds = dispersions(
-            **kwargs,
-            executor=cfg["scheduler"],
-            checkpoint=ckpt,
-            progress=False if args.quiet else "auto",
-        )
-    except TimeoutError as exc:  # a cluster that does not answer: the message says which
-        print(f"flexlv: error: {exc}", file=sys.stderr)
-        return 3
+    ds = dispersions(
+        **kwargs,
+        executor=cfg["scheduler"],
+        checkpoint=ckpt,
+        progress=False if args.quiet else "auto",
+    )
     nc = out / "dispersions.nc"
     ds.to_netcdf(nc, engine="h5netcdf")
     ax = ds.dispersions.plot()

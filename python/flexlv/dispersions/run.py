@@ -355,7 +355,7 @@ def dispersions(
         (thread or process pool, ``distributed.Client.get_executor()``), a
         ``distributed.Client`` or a scheduler address ``"tcp://host:port"`` (a client opened and
         closed by this call): the chunks run there (flexlv must be importable on its workers).
-        A scheduler that does not answer, or a cluster with no worker answering, within 5 s
+        A scheduler that does not answer, or a cluster with no worker answering, within ``flexlv._work.CLUSTER_TIMEOUT`` s
         fails with ``TimeoutError``.
     checkpoint : path-like, optional
         File to which each finished chunk is appended; a rerun with the same arguments computes

@@ -215,7 +215,7 @@ def stability_map(
         ``distributed.Client(...).get_executor()``), as do a ``distributed.Client`` and a Dask
         scheduler address ``"tcp://host:port"`` (a client opened and closed by this call); flexlv
         must be importable on the workers. A scheduler that does not answer, or a cluster with no
-        worker, within 5 s raises ``TimeoutError``.
+        worker, within ``flexlv._work.CLUSTER_TIMEOUT`` s raises ``TimeoutError``.
     progress : bool, "auto" or callable, optional
         A tqdm bar (``True``; ``"auto"``: only when stderr is a terminal), nothing (``False``),
         or a callable ``progress(n_done, n_total)`` called after each finished chunk (counts in

@@ -663,7 +663,7 @@ def vehicle_stability_map(
         real and finite, empty) or option, or a grid value the vehicle rejects (a point mass
         moved off the vehicle, a joint spring out of range, ...), naming the parameter.
     TimeoutError
-        A Dask scheduler that does not answer, or a cluster with no worker, within 5 s.
+        A Dask scheduler that does not answer, or a cluster with no worker, within ``flexlv._work.CLUSTER_TIMEOUT`` s.
     KeyboardInterrupt
         On Ctrl-C, within a fraction of a second, after every chunk finished by then was
         checkpointed (the running ones are abandoned). Any other exception (a failed executor

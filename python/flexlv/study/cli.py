@@ -18,8 +18,6 @@ def _cmd_paper(args: argparse.Namespace) -> int:
 
 #: Most values of one axis given on the command line.
 MAX_AXIS_POINTS = 100_000
-#: How long `--scheduler` waits for a Dask scheduler to answer (s).
-SCHEDULER_TIMEOUT = 3.0
 
 
 def _finite(text: str) -> float:
@@ -29,19 +27,6 @@ def _finite(text: str) -> float:
     if not math.isfinite(v):
         raise ValueError(f"{text.strip()!r} is not a finite number")
     return v
-
-
-def _connect(address: str):
-    """A Dask client of the scheduler at ``address``, or a ValueError within SCHEDULER_TIMEOUT."""
-    from distributed import Client
-
-    try:
-        return Client(address, timeout=f"{SCHEDULER_TIMEOUT}s", set_as_default=False)
-    except (OSError, TimeoutError, ValueError, TypeError) as exc:
-        raise ValueError(
-            f"scheduler {address!r}: no Dask scheduler answered within {SCHEDULER_TIMEOUT:g} s "
-            f"({type(exc).__name__}: {exc})"
-        ) from None
 
 
 def _int_arg(name: str):
@@ -127,59 +112,51 @@ def _cmd_map(args: argparse.Namespace) -> int:
     if out.exists() and not out.is_dir():
         raise ValueError(f"out {str(out)!r} exists and is not a folder")
     progress = False if args.quiet else "auto"
-    client = None
-    executor = None
-    if args.scheduler:
-        client = _connect(args.scheduler)
-        executor = client.get_executor()
-    try:
-        runs = [args.n_modes] + ([args.converge] if args.converge is not None else [])
-        maps = []
-        for n in runs:
-            ckpt = None if args.no_checkpoint else out / f".checkpoint_N{n}.flexlv"
-            out.mkdir(parents=True, exist_ok=True)
-            m = stability_map(
-                l1,
-                kr,
-                ks,
-                n_modes=n,
-                n_monitor=args.n_monitor,
-                executor=executor,
-                progress=progress,
-                checkpoint=ckpt,
-                chunk_size=args.chunk_size,
-            )
-            path = m.save(out / f"stability_map_N{n}.npz")
-            maps.append(m)
-            if not args.quiet:
-                print(f"wrote {path}")
-            if m.n_failed:
-                print(
-                    f"flexlv: warning: {m.n_failed} configurations failed (N = {n}): {m.summary()['failure_reasons']}",
-                    file=sys.stderr,
-                )
-        m = maps[0]
-        for i, l in enumerate(m.l1):
-            fig = m.plot(l1_index=i, style=args.style)
-            path = out / f"p0cr_l1_{l:g}_N{m.n_modes}.png"
-            fig.savefig(path, dpi=args.dpi)
-            plt.close(fig)
-            if not args.quiet:
-                print(f"wrote {path}")
-        if len(maps) == 2:
-            conv = MapConvergence(low=m, high=maps[1])
-            fig = conv.plot(rtol=args.rtol)
-            path = out / f"convergence_N{m.n_modes}_vs_N{maps[1].n_modes}.png"
-            fig.savefig(path, dpi=args.dpi)
-            plt.close(fig)
-            if not args.quiet:
-                print(f"wrote {path}")
-                print(conv)
+    executor = args.scheduler or None  # a Dask scheduler address: flexlv._work connects to it
+    runs = [args.n_modes] + ([args.converge] if args.converge is not None else [])
+    maps = []
+    for n in runs:
+        ckpt = None if args.no_checkpoint else out / f".checkpoint_N{n}.flexlv"
+        out.mkdir(parents=True, exist_ok=True)
+        m = stability_map(
+            l1,
+            kr,
+            ks,
+            n_modes=n,
+            n_monitor=args.n_monitor,
+            executor=executor,
+            progress=progress,
+            checkpoint=ckpt,
+            chunk_size=args.chunk_size,
+        )
+        path = m.save(out / f"stability_map_N{n}.npz")
+        maps.append(m)
         if not args.quiet:
-            print(m)
-    finally:
-        if client is not None:
-            client.close()
+            print(f"wrote {path}")
+        if m.n_failed:
+            print(
+                f"flexlv: warning: {m.n_failed} configurations failed (N = {n}): {m.summary()['failure_reasons']}",
+                file=sys.stderr,
+            )
+    m = maps[0]
+    for i, l in enumerate(m.l1):
+        fig = m.plot(l1_index=i, style=args.style)
+        path = out / f"p0cr_l1_{l:g}_N{m.n_modes}.png"
+        fig.savefig(path, dpi=args.dpi)
+        plt.close(fig)
+        if not args.quiet:
+            print(f"wrote {path}")
+    if len(maps) == 2:
+        conv = MapConvergence(low=m, high=maps[1])
+        fig = conv.plot(rtol=args.rtol)
+        path = out / f"convergence_N{m.n_modes}_vs_N{maps[1].n_modes}.png"
+        fig.savefig(path, dpi=args.dpi)
+        plt.close(fig)
+        if not args.quiet:
+            print(f"wrote {path}")
+            print(conv)
+    if not args.quiet:
+        print(m)
     return 0
 
 
@@ -250,3 +227,6 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as exc:  # bad input: a clear message, no traceback
         print(f"flexlv: error: {exc}", file=sys.stderr)
         return 2
+    except TimeoutError as exc:  # a cluster that does not answer: the message says which
+        print(f"flexlv: error: {exc}", file=sys.stderr)
+        return 3
