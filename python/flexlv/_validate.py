@@ -26,6 +26,8 @@ def as_finite_float(
     ValueError
         Naming ``name`` and the allowed range.
     """
+    if type(value) is float and lo < value < hi:  # the common case, without building a message
+        return value
     rng = allowed or f"{lo} {'<' if open_lo else '<='} {name} {'<' if open_hi else '<='} {hi}"
     v = as_real(name, value, rng, ValueError)
     if not math.isfinite(v):
@@ -38,6 +40,8 @@ def as_finite_float(
 def as_real(name: str, value, allowed: str = "a real number", error: type[Exception] = TypeError) -> float:
     """``float(value)`` for a real number (bool, str, bytes, complex and containers are rejected
     with a TypeError naming ``name``; NaN and infinities pass, for the caller's range check)."""
+    if type(value) is float:  # the common case first (the checks below go through the ABCs)
+        return value
     if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "fiu":
         return float(value)
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Real, np.floating, np.integer)):

@@ -33,6 +33,7 @@ Examples
 
 from __future__ import annotations
 
+import functools
 import math
 import numbers
 from collections.abc import Sequence
@@ -58,6 +59,8 @@ PAPER_MASS_PER_LENGTH = 1500.0
 
 def _real(owner: str, name: str, value, *, allow_inf: bool = False) -> float:
     """A real number (not bool, str or complex); the range is checked by the core."""
+    if type(value) is float and math.isfinite(value):  # the common case, without the ABC checks
+        return value
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Real, np.floating, np.integer)):
         raise TypeError(f"{owner}.{name} must be a real number, got {value!r}")
     v = float(value)
@@ -135,16 +138,44 @@ class Modes:
 
 
 class VehicleModel:
-    """The non-dimensional Ritz model of a vehicle (``L = EI_ref = m_ref = 1``), from the core."""
+    """The non-dimensional Ritz model of a vehicle (``L = EI_ref = m_ref = 1``), from the core.
+
+    The matrices are read from the core when first asked for (a critical thrust needs none of
+    them on the Python side).
+    """
 
     def __init__(self, ritz: _core.VehicleRitz):
         self._core = ritz
-        self.modes = Modes(lam=ritz.lam, _ritz=ritz)
-        self.mass = ritz.mass
-        self.k0 = ritz.k0
-        self.g = ritz.g
-        self.f = ritz.f
-        self.c_joint = ritz.c_joint
+
+    @functools.cached_property
+    def modes(self) -> Modes:
+        """The mass-normalised modes."""
+        return Modes(lam=self._core.lam, _ritz=self._core)
+
+    @functools.cached_property
+    def mass(self) -> np.ndarray:
+        """Mass matrix ``M``."""
+        return self._core.mass
+
+    @functools.cached_property
+    def k0(self) -> np.ndarray:
+        """Elastic stiffness ``K0``."""
+        return self._core.k0
+
+    @functools.cached_property
+    def g(self) -> np.ndarray:
+        """Geometric stiffness ``G`` per unit ``P0_bar``."""
+        return self._core.g
+
+    @functools.cached_property
+    def f(self) -> np.ndarray:
+        """Follower-force matrix ``F``."""
+        return self._core.f
+
+    @functools.cached_property
+    def c_joint(self) -> np.ndarray:
+        """Joint dashpot damping matrix (non-dimensional time)."""
+        return self._core.c_joint
 
     @property
     def n(self) -> int:
@@ -289,7 +320,9 @@ class Vehicle:
             ("joints", joints, Joint),
             ("point_masses", point_masses, PointMass),
         ):
-            if isinstance(items, (str, bytes)) or not isinstance(items, Sequence):
+            if not isinstance(items, (list, tuple)) and (
+                isinstance(items, (str, bytes)) or not isinstance(items, Sequence)
+            ):
                 raise TypeError(f"{name} must be a list of flexlv.{cls.__name__}, got {type(items).__name__}")
             for i, it in enumerate(items):
                 if not isinstance(it, cls):

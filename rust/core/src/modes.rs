@@ -712,7 +712,7 @@ pub(crate) fn brent(
 
 const GL_POINTS: usize = 16;
 
-fn gauss_legendre() -> &'static [(f64, f64)] {
+pub(crate) fn gauss_legendre() -> &'static [(f64, f64)] {
     static RULE: OnceLock<Vec<(f64, f64)>> = OnceLock::new();
     RULE.get_or_init(|| {
         let n = NonZeroUsize::new(GL_POINTS).expect("nonzero");

@@ -72,8 +72,14 @@ pub const OUTCOMES: [(i8, &str); 4] = [
     (CODE_FAILED, "failed"),
 ];
 
-/// Reusable buffers for repeated real eigenvalue problems of one size (faer's `evd_real`,
-/// sequential): no allocation per solve.
+/// Reusable buffers for repeated real eigenvalue problems of one size.
+///
+/// The eigenvalues come from nalgebra's real Schur decomposition (Householder reduction to
+/// Hessenberg form, implicit double-shift QR), a few times faster than faer's `evd_real` at the
+/// sizes of a Ritz model (2N ≤ 64 for N ≤ 32); both are backward stable, so the growth threshold
+/// of the module documentation holds for either. The double-shift QR without exceptional shifts
+/// can stall on rare matrices: its sweeps are bounded (30 per eigenvalue, as LAPACK's `dlahqr`),
+/// and a matrix it does not finish goes to faer's `evd_real` (sequential, buffers kept here).
 pub struct EigenWorkspace {
     a: Mat<f64>,
     re: Diag<f64>,
@@ -111,6 +117,16 @@ impl EigenWorkspace {
         if self.a.col_iter().any(|c| c.iter().any(|v| !v.is_finite())) {
             return Err(CoreError::NoConvergence { what });
         }
+        let n = self.a.nrows();
+        self.out.clear();
+        let m = nalgebra::DMatrix::<f64>::from_fn(n, n, |i, j| self.a[(i, j)]);
+        if let Some(schur) = nalgebra::linalg::Schur::try_new(m, f64::EPSILON, 30 * n.max(10)) {
+            let ev = schur.complex_eigenvalues();
+            if ev.iter().all(|z| z.re.is_finite() && z.im.is_finite()) {
+                self.out.extend(ev.iter().map(|z| c64::new(z.re, z.im)));
+                return Ok(&self.out);
+            }
+        }
         evd::evd_real(
             self.a.as_ref(),
             self.re.as_mut(),
@@ -122,7 +138,6 @@ impl EigenWorkspace {
             Default::default(),
         )
         .map_err(|_| CoreError::NoConvergence { what })?;
-        self.out.clear();
         let (re, im) = (self.re.column_vector(), self.im.column_vector());
         for k in 0..re.nrows() {
             self.out.push(c64::new(re[k], im[k]));

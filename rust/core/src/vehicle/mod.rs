@@ -6,14 +6,18 @@
 //! |---|---|
 //! | SI description, validation, non-dimensional chain | [`layout`] |
 //! | exact dynamic stiffness, Wittrick–Williams count | [`dynamic_stiffness`] |
-//! | roots and mass-normalised modes | [`modes`] |
+//! | natural frequencies (roots by count and Brent) | [`roots`] |
+//! | mass-normalised modes | [`modes`] |
+//! | Gauss–Legendre quadrature over a piece, the basis by angle addition | `quadrature` |
 //! | Ritz matrices M, K0, G, F and the joint dashpots | [`ritz`] |
 //! | the SI modal model and the critical thrust | [`si`] |
 
 pub mod dynamic_stiffness;
 pub mod layout;
 pub mod modes;
+pub(crate) mod quadrature;
 pub mod ritz;
+pub mod roots;
 pub mod si;
 
 pub use layout::{FieldError, Joint, PointMass, Segment, Vehicle};

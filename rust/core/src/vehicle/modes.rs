@@ -2,17 +2,18 @@
 //!
 //! On each piece the mode is the exact solution of e·φ⁗ = ω̄²·μ·φ in the scaled basis of
 //! [`crate::modes`] with wavenumber β = r·λ (so no piece overflows however long or stiff):
-//! `φ(s) = a·sin βs + b·cos βs + c·e^(−βs) + d·e^(−β(ℓ−s))`. The roots λᵢ (ω̄ᵢ = λᵢ²) are isolated
-//! one by one with the Wittrick–Williams count of [`super::dynamic_stiffness`] (so none is skipped
-//! or doubled) and polished by Brent's method on the pole-free root function. The station DOFs
+//! `φ(s) = a·sin βs + b·cos βs + c·e^(−βs) + d·e^(−β(ℓ−s))`. The roots λᵢ (ω̄ᵢ = λᵢ²) are those of
+//! [`super::roots`] (bracketed by the Wittrick–Williams count, so none is skipped or doubled, and
+//! polished by Brent's method on the pole-free root function). The station DOFs
 //! follow from the null vector of the dynamic stiffness, the piece coefficients from them. Each
 //! mode is normalised in the full mass ∫μφ² + Σ M̄·w² + J̄·θ² (point masses included); distinct
 //! exact modes are orthogonal in it, and to both rigid-body modes.
 
 use super::dynamic_stiffness::PieceStiffness;
 use super::layout::{Link, Vehicle};
+use super::quadrature::PieceRule;
 use crate::error::{CoreError, CoreResult};
-use crate::modes::{basis, brent, check_count, segment_rule};
+use crate::modes::basis;
 use nalgebra::{Vector2, Vector4};
 
 /// The elastic modes of one [`Vehicle`].
@@ -59,21 +60,6 @@ impl VehicleModes {
         let b = basis(beta, len, s, d.min(3));
         (b[0] * c[0] + b[1] * c[1] + b[2] * c[2] + b[3] * c[3]) * beta.powi(d.min(3) as i32)
     }
-
-    /// (φ, φ′, φ″) on piece `p` at `s`, one evaluation of the basis.
-    #[inline]
-    pub(crate) fn piece_values012(&self, i: usize, p: usize, s: f64) -> [f64; 3] {
-        let (_, len, r) = self.geometry[p];
-        let beta = r * self.lam[i];
-        let c = &self.coef[i][p];
-        let (sn, cs) = (beta * s).sin_cos();
-        let e0 = (-beta * s).exp();
-        let e1 = (-beta * (len - s)).exp();
-        let v0 = c[0] * sn + c[1] * cs + c[2] * e0 + c[3] * e1;
-        let v1 = c[0] * cs - c[1] * sn - c[2] * e0 + c[3] * e1;
-        let v2 = -c[0] * sn - c[1] * cs + c[2] * e0 + c[3] * e1;
-        [v0, v1 * beta, v2 * beta * beta]
-    }
 }
 
 /// A mode as piece coefficients and station (w, θ).
@@ -86,118 +72,7 @@ fn mult_ok(group: &[Vec<Vector2<f64>>]) -> bool {
     !group.is_empty()
 }
 
-/// A root below the floor cannot be trusted by the count (rigid-body eigenvalues ≈ round-off).
-const FLOOR: f64 = 1e-3;
-
 impl Vehicle {
-    /// Phase length Σ r·ℓ over the pieces (1 for a uniform vehicle): roots are ≈ π/Σrℓ apart.
-    fn phase_length(&self) -> f64 {
-        self.pieces.iter().map(|p| p.r * p.len).sum()
-    }
-
-    /// The first `n` elastic roots λ₁ ≤ … ≤ λₙ (ω̄ᵢ = λᵢ², repeated by multiplicity).
-    ///
-    /// # Errors
-    /// `n ∉ [1, 100]` → [`CoreError::InvalidParameter`]; a root below the search floor or a
-    /// failed isolation → [`CoreError::NoConvergence`].
-    pub fn roots(&self, n: usize) -> CoreResult<Vec<f64>> {
-        check_count(n)?;
-        let min_phase = self
-            .pieces
-            .iter()
-            .map(|p| p.r * p.len)
-            .fold(f64::INFINITY, f64::min);
-        let lo = FLOOR * min_phase.powf(-0.75).max(1.0);
-        let f_lo = self.eval(lo)?;
-        if f_lo.count != 0 {
-            return Err(CoreError::NoConvergence {
-                what: "root isolation (an elastic root lies below the search floor)",
-            });
-        }
-        let mut hi = (n as f64 + 2.0) * std::f64::consts::PI / self.phase_length();
-        let mut f_hi = self.eval(hi)?;
-        let mut grow = 0;
-        while f_hi.count < n {
-            hi *= 1.5;
-            f_hi = self.eval(hi)?;
-            grow += 1;
-            if grow > 60 {
-                return Err(CoreError::NoConvergence {
-                    what: "root bracketing",
-                });
-            }
-        }
-        let mut out = Vec::with_capacity(n + 4);
-        self.isolate((lo, f_lo), (hi, f_hi), n, &mut out, 0)?;
-        out.truncate(n);
-        if out.len() != n {
-            return Err(CoreError::NoConvergence {
-                what: "root isolation (count mismatch)",
-            });
-        }
-        Ok(out)
-    }
-
-    /// The count and root function at λ, nudging off a singular pivot.
-    fn eval(&self, lam: f64) -> CoreResult<super::dynamic_stiffness::Factor> {
-        match self.factor(lam) {
-            Ok(f) => Ok(f),
-            Err(_) => self.factor(lam * (1.0 + 1e-12)),
-        }
-    }
-
-    fn isolate(
-        &self,
-        a: (f64, super::dynamic_stiffness::Factor),
-        b: (f64, super::dynamic_stiffness::Factor),
-        n: usize,
-        out: &mut Vec<f64>,
-        depth: usize,
-    ) -> CoreResult<()> {
-        let (ca, cb) = (a.1.count, b.1.count);
-        if cb <= ca || ca >= n {
-            return Ok(());
-        }
-        if cb - ca == 1 && a.1.sign != b.1.sign {
-            let c = 0.5 * (a.1.log_abs + b.1.log_abs);
-            let f = |x: f64| match self.eval(x) {
-                Ok(fx) => fx.sign * (fx.log_abs - c).exp(),
-                Err(_) => f64::NAN,
-            };
-            let (fa, fb) = (
-                a.1.sign * (a.1.log_abs - c).exp(),
-                b.1.sign * (b.1.log_abs - c).exp(),
-            );
-            if let Ok(root) = brent(f, a.0, b.0, fa, fb) {
-                // a sign change of the root function is a root only where the count steps
-                // (near λ = 0 the function is round-off, and its sign with it)
-                let below = self.eval(root * (1.0 - 1e-9)).map(|x| x.count);
-                let above = self.eval(root * (1.0 + 1e-9)).map(|x| x.count);
-                if root.is_finite()
-                    && root >= a.0
-                    && root <= b.0
-                    && below == Ok(ca)
-                    && above == Ok(cb)
-                {
-                    out.push(root);
-                    return Ok(());
-                }
-            }
-        }
-        if b.0 - a.0 <= 4e-15 * b.0 || depth > 200 {
-            let m = 0.5 * (a.0 + b.0);
-            for _ in ca..cb {
-                out.push(m);
-            }
-            return Ok(());
-        }
-        let m = 0.5 * (a.0 + b.0);
-        let mut fm = self.eval(m)?;
-        fm.count = fm.count.clamp(ca, cb);
-        self.isolate(a, (m, fm), n, out, depth + 1)?;
-        self.isolate((m, fm), b, n, out, depth + 1)
-    }
-
     /// The first `n` mass-normalised elastic modes.
     pub fn modes(&self, n: usize) -> CoreResult<VehicleModes> {
         let lam = self.roots(n)?;
@@ -322,11 +197,18 @@ impl Vehicle {
         b: (&[[f64; 4]], &[[f64; 2]]),
     ) -> f64 {
         let mut acc = 0.0;
+        let (mut ta, mut tb) = (Vec::new(), Vec::new());
         for (ip, pc) in self.pieces.iter().enumerate() {
             let (ba, bb) = (pc.r * lam_a, pc.r * lam_b);
-            for (s, w) in segment_rule(pc.len, ba.max(bb)) {
-                let sa = basis(ba, pc.len, s, 0);
-                let sb = basis(bb, pc.len, s, 0);
+            let rule = PieceRule::new(pc.len, ba.max(bb));
+            rule.basis(ba, &mut ta);
+            let tb = if bb == ba {
+                &ta
+            } else {
+                rule.basis(bb, &mut tb);
+                &tb
+            };
+            for (((_, w), sa), sb) in rule.nodes().zip(&ta).zip(tb) {
                 let fa: f64 = (0..4).map(|j| sa[j] * a.0[ip][j]).sum();
                 let fb: f64 = (0..4).map(|j| sb[j] * b.0[ip][j]).sum();
                 acc += w * pc.mu * fa * fb;

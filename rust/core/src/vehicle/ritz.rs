@@ -17,8 +17,8 @@
 
 use super::layout::{Link, Vehicle};
 use super::modes::VehicleModes;
+use super::quadrature::PieceRule;
 use crate::error::CoreResult;
-use crate::modes::segment_rule;
 use crate::ritz::RitzMatrices;
 use faer::Mat;
 
@@ -41,7 +41,7 @@ pub struct VehicleRitz {
 
 impl VehicleRitz {
     /// Computes the modes and the matrices (Gauss–Legendre, 16 points per half wavelength of the
-    /// highest mode on each piece).
+    /// highest mode on each piece; the basis by angle addition, see `super::quadrature`).
     pub fn new(vehicle: &Vehicle, n: usize) -> CoreResult<Self> {
         let modes = vehicle.modes(n)?;
         Ok(Self::from_modes(vehicle, modes))
@@ -51,27 +51,60 @@ impl VehicleRitz {
     pub fn from_modes(vehicle: &Vehicle, modes: VehicleModes) -> Self {
         let n = modes.len();
         let lam_max = modes.lam.iter().cloned().fold(0.0, f64::max);
-        let mut m = Mat::<f64>::zeros(n, n);
-        let mut k0 = Mat::<f64>::zeros(n, n);
-        let mut g = Mat::<f64>::zeros(n, n);
-        let mut c_joint = Mat::<f64>::zeros(n, n);
+        // the quadrature sums, lower triangles packed row by row (entry (i, j ≤ i) at
+        // i(i+1)/2 + j), then moved into the matrices
+        let packed = n * (n + 1) / 2;
+        let (mut qm, mut qk, mut qg) = (vec![0.0; packed], vec![0.0; packed], vec![0.0; packed]);
         let mut v = vec![[0.0; 3]; n];
+        let mut table = Vec::new();
+        let mut values: Vec<Vec<[f64; 3]>> = vec![Vec::new(); n];
         for (ip, pc) in vehicle.pieces.iter().enumerate() {
             let slope_axial = pc.mu / vehicle.total_mass;
-            for (s, w) in segment_rule(pc.len, lam_max * pc.r) {
-                for (i, vi) in v.iter_mut().enumerate() {
-                    *vi = modes.piece_values012(i, ip, s);
+            let rule = PieceRule::new(pc.len, lam_max * pc.r);
+            // (φ, φ′, φ″) of every mode at every node
+            for (i, vals) in values.iter_mut().enumerate() {
+                let beta = pc.r * modes.lam[i];
+                let c = &modes.coef[i][ip];
+                rule.basis(beta, &mut table);
+                vals.clear();
+                vals.extend(table.iter().map(|b| {
+                    let v0 = c[0] * b[0] + c[1] * b[1] + c[2] * b[2] + c[3] * b[3];
+                    let v1 = c[0] * b[1] - c[1] * b[0] - c[2] * b[2] + c[3] * b[3];
+                    let v2 = -c[0] * b[0] - c[1] * b[1] + c[2] * b[2] + c[3] * b[3];
+                    [v0, v1 * beta, v2 * beta * beta]
+                }));
+            }
+            for (q, (s, w)) in rule.nodes().enumerate() {
+                for (vi, vals) in v.iter_mut().zip(&values) {
+                    *vi = vals[q];
                 }
                 let axial = pc.axial0 + slope_axial * s;
-                for i in 0..n {
-                    for j in 0..=i {
-                        m[(i, j)] += w * pc.mu * v[i][0] * v[j][0];
-                        k0[(i, j)] += w * pc.e * v[i][2] * v[j][2];
-                        g[(i, j)] += w * axial * v[i][1] * v[j][1];
+                let (wm, wk, wg) = (w * pc.mu, w * pc.e, w * axial);
+                for (i, vi) in v.iter().enumerate() {
+                    let row = i * (i + 1) / 2;
+                    let (am, ak, ag) = (wm * vi[0], wk * vi[2], wg * vi[1]);
+                    let (rm, rk, rg) = (
+                        &mut qm[row..=row + i],
+                        &mut qk[row..=row + i],
+                        &mut qg[row..=row + i],
+                    );
+                    for (j, vj) in v[..=i].iter().enumerate() {
+                        rm[j] += am * vj[0];
+                        rk[j] += ak * vj[2];
+                        rg[j] += ag * vj[1];
                     }
                 }
             }
         }
+        let lower = |q: &[f64]| {
+            Mat::<f64>::from_fn(
+                n,
+                n,
+                |i, j| if j <= i { q[i * (i + 1) / 2 + j] } else { 0.0 },
+            )
+        };
+        let (mut m, mut k0, mut g) = (lower(&qm), lower(&qk), lower(&qg));
+        let mut c_joint = Mat::<f64>::zeros(n, n);
         let st = &modes.stations;
         for (s, station) in vehicle.stations.iter().enumerate() {
             for i in 0..n {

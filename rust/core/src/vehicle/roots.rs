@@ -1,0 +1,311 @@
+//! The natural frequencies of the vehicle: the roots λᵢ (ω̄ᵢ = λᵢ²) of its exact dynamic
+//! stiffness, none skipped or doubled.
+//!
+//! One factorisation at a trial λ ([`super::dynamic_stiffness`]) gives both the
+//! Wittrick–Williams count J(λ) of the elastic roots below λ and the magnitude of the pole-free
+//! root function f(λ) = det K·Π det A_p. The search spends as few of them as it can:
+//!
+//! 1. **Brackets from the count.** Trial points λ = j·π/Φ, j = 1, 2, … (Φ = Σ r·ℓ, the phase
+//!    length of the pieces: the roots of a free–free beam lie near (j + ½)·π/Φ, so these points
+//!    fall between them) up to the first with J ≥ n, growing by 1.5 beyond j = n + 1. An interval
+//!    with more than one root inside (J steps by more than 1 across it), or with one but no sign
+//!    change of f (round-off near the floor), is bisected on the count until each holds one
+//!    root and f changes sign across it; a multiple root, which no bisection separates, is
+//!    returned with its multiplicity once its interval is a few ulps wide.
+//! 2. **Brent's method with the side from the count.** In an interval with J = k at the lower
+//!    and k + 1 at the upper end, Brent's method (inverse quadratic interpolation, secant,
+//!    bisection; Brent 1973, ch. 4), its first trial the middle, runs on g(λ) = ±|f(λ)|, the sign + where J(λ) ≤ k and −
+//!    where J(λ) > k. Between two roots f keeps its sign, so g is ±f, as smooth as f, with its
+//!    only zero at the root; and the bracket Brent keeps is always the one across which the
+//!    count steps, even where round-off flips the sign of f next to the root. It stops when the
+//!    bracket is 4 ulps wide: the root comes with its proof, J = k just below and k + 1 just
+//!    above.
+//!
+//! At N = 8 the paper's vehicle takes about 8 factorisations per root (the grid included), a
+//! third of what bisection on the count to one root per interval and Brent's method there took.
+
+use super::dynamic_stiffness::Factor;
+use super::layout::Vehicle;
+use crate::error::{CoreError, CoreResult};
+use crate::modes::check_count;
+use std::f64::consts::PI;
+
+/// A root below the floor cannot be trusted by the count (rigid-body eigenvalues ≈ round-off).
+const FLOOR: f64 = 1e-3;
+
+/// Most bisections that may split one interval of several roots.
+const MAX_SPLITS: usize = 200;
+
+/// Most iterations of Brent's method for one root (it needs about 6; bisection alone, 60).
+const MAX_BRENT: usize = 200;
+
+/// The count and the root function at one trial λ.
+#[derive(Debug, Clone, Copy)]
+struct Probe {
+    lam: f64,
+    count: usize,
+    sign: f64,
+    log_abs: f64,
+}
+
+impl Vehicle {
+    /// Phase length Σ r·ℓ over the pieces (1 for a uniform vehicle): roots are ≈ π/Σrℓ apart.
+    fn phase_length(&self) -> f64 {
+        self.pieces.iter().map(|p| p.r * p.len).sum()
+    }
+
+    /// The first `n` elastic roots λ₁ ≤ … ≤ λₙ (ω̄ᵢ = λᵢ², repeated by multiplicity).
+    ///
+    /// # Errors
+    /// `n ∉ [1, 100]` → [`CoreError::InvalidParameter`]; a root below the search floor or a
+    /// failed isolation → [`CoreError::NoConvergence`].
+    pub fn roots(&self, n: usize) -> CoreResult<Vec<f64>> {
+        check_count(n)?;
+        let min_phase = self
+            .pieces
+            .iter()
+            .map(|p| p.r * p.len)
+            .fold(f64::INFINITY, f64::min);
+        let lo = FLOOR * min_phase.powf(-0.75).max(1.0);
+        let first = self.probe(lo)?;
+        if first.count != 0 {
+            return Err(CoreError::NoConvergence {
+                what: "root isolation (an elastic root lies below the search floor)",
+            });
+        }
+        // 1. the grid, counts made monotone (a glitch of round-off never un-counts a root)
+        let step = PI / self.phase_length();
+        let mut pts = Vec::with_capacity(2 * n + 8);
+        pts.push(first);
+        let mut j = 1usize;
+        let mut grow = 0;
+        while pts.last().map_or(0, |p| p.count) < n {
+            let prev = *pts.last().expect("nonempty");
+            let lam = if j <= n + 1 {
+                (j as f64 * step).max(prev.lam * (1.0 + 1e-6))
+            } else {
+                grow += 1;
+                if grow > 60 {
+                    return Err(CoreError::NoConvergence {
+                        what: "root bracketing",
+                    });
+                }
+                prev.lam * 1.5
+            };
+            j += 1;
+            if lam <= prev.lam {
+                continue;
+            }
+            let mut p = self.probe(lam)?;
+            p.count = p.count.max(prev.count);
+            pts.push(p);
+        }
+        // 2. one root per interval, then Brent in each
+        let mut out = Vec::with_capacity(n + 4);
+        let mut splits = 0;
+        while out.len() < n {
+            let k = out.len();
+            let ib = pts.partition_point(|p| p.count <= k);
+            let (a, b) = (pts[ib - 1], pts[ib]);
+            if b.count - a.count == 1 && a.sign != b.sign {
+                out.push(self.polish(k, a, b)?);
+                splits = 0;
+                continue;
+            }
+            // several roots, or a count step without a sign change (round-off near the floor):
+            // bisect on the count alone
+            let m = 0.5 * (a.lam + b.lam);
+            if b.lam - a.lam <= 4e-15 * b.lam || splits >= MAX_SPLITS {
+                // a multiple root (or one the count cannot resolve further)
+                for _ in k..b.count {
+                    out.push(m);
+                }
+                splits = 0;
+                continue;
+            }
+            let mut p = self.probe(m)?;
+            p.count = p.count.clamp(a.count, b.count);
+            pts.insert(ib, p);
+            splits += 1;
+        }
+        out.truncate(n);
+        Ok(out)
+    }
+
+    /// The count and root function at λ, nudging off a singular pivot.
+    fn probe(&self, lam: f64) -> CoreResult<Probe> {
+        #[cfg(test)]
+        tests::PROBES.with(|c| c.set(c.get() + 1));
+        let (lam, f): (f64, Factor) = match self.factor(lam) {
+            Ok(f) => (lam, f),
+            Err(_) => {
+                let l = lam * (1.0 + 1e-12);
+                (l, self.factor(l)?)
+            }
+        };
+        Ok(Probe {
+            lam,
+            count: f.count,
+            sign: f.sign,
+            log_abs: f.log_abs,
+        })
+    }
+
+    /// The root where the count steps from `k` to `k + 1`, between `a` (count k) and `b`
+    /// (count k + 1): Brent's method on g = ±|f| with the side from the count (module docs).
+    fn polish(&self, k: usize, a: Probe, b: Probe) -> CoreResult<f64> {
+        // |f| relative to its size at the ends, bounded so that it neither overflows nor is 0
+        let c0 = 0.5 * (a.log_abs + b.log_abs);
+        let value = |p: &Probe| {
+            let mag = (p.log_abs - c0).clamp(-700.0, 700.0).exp();
+            if p.count <= k {
+                mag
+            } else {
+                -mag
+            }
+        };
+        let g = |x: f64| -> CoreResult<f64> { Ok(value(&self.probe(x)?)) };
+        // first trial: the middle (near the asymptotic root (j + ½)·π/Φ of a free–free beam)
+        let mid = self.probe(0.5 * (a.lam + b.lam))?;
+        let (a, b) = if mid.count <= k { (mid, b) } else { (a, mid) };
+        brent_bracketed(g, a.lam, b.lam, value(&a), value(&b))
+    }
+}
+
+/// Brent's method (the ALGOL 60 procedure `zero` of Brent 1973, ch. 4, with t = 0): the zero of
+/// `f` in `[a, b]` where `f(a)` and `f(b)` have opposite signs, to a bracket of 4 ulps.
+fn brent_bracketed(
+    mut f: impl FnMut(f64) -> CoreResult<f64>,
+    a0: f64,
+    b0: f64,
+    fa0: f64,
+    fb0: f64,
+) -> CoreResult<f64> {
+    let (mut a, mut b, mut fa, mut fb) = (a0, b0, fa0, fb0);
+    let (mut c, mut fc) = (a, fa);
+    let mut d = b - a;
+    let mut e = d;
+    for _ in 0..MAX_BRENT {
+        if (fb > 0.0) == (fc > 0.0) {
+            c = a;
+            fc = fa;
+            d = b - a;
+            e = d;
+        }
+        if fc.abs() < fb.abs() {
+            a = b;
+            b = c;
+            c = a;
+            fa = fb;
+            fb = fc;
+            fc = fa;
+        }
+        let tol = 2.0 * f64::EPSILON * b.abs();
+        let m = 0.5 * (c - b);
+        if m.abs() <= tol || fb == 0.0 {
+            return Ok(b);
+        }
+        if e.abs() < tol || fa.abs() <= fb.abs() {
+            d = m;
+            e = m;
+        } else {
+            let s = fb / fa;
+            let (mut p, mut q) = if a == c {
+                (2.0 * m * s, 1.0 - s)
+            } else {
+                let q = fa / fc;
+                let r = fb / fc;
+                (
+                    s * (2.0 * m * q * (q - r) - (b - a) * (r - 1.0)),
+                    (q - 1.0) * (r - 1.0) * (s - 1.0),
+                )
+            };
+            if p > 0.0 {
+                q = -q;
+            } else {
+                p = -p;
+            }
+            if 2.0 * p < 3.0 * m * q - (tol * q).abs() && p < (0.5 * e * q).abs() {
+                e = d;
+                d = p / q;
+            } else {
+                d = m;
+                e = m;
+            }
+        }
+        a = b;
+        fa = fb;
+        b += if d.abs() > tol { d } else { tol.copysign(m) };
+        fb = f(b)?;
+    }
+    Err(CoreError::NoConvergence {
+        what: "Brent root polishing",
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vehicle::{Joint, Segment};
+    use std::cell::Cell;
+
+    thread_local! {
+        /// factorisations made by [`Vehicle::probe`] on this thread
+        pub(super) static PROBES: Cell<usize> = const { Cell::new(0) };
+    }
+
+    fn paper() -> Vehicle {
+        let (ei, m, l) = (8.1997e10, 1500.0, 20.0);
+        let seg = |length| Segment {
+            length,
+            ei,
+            mass_per_length: m,
+        };
+        let joint = Joint {
+            kr: 3000.0 * ei / l,
+            ks: 3000.0 * ei / l.powi(3),
+            cr: 0.0,
+            cs: 0.0,
+        };
+        Vehicle::new(&[seg(4.0), seg(16.0)], &[joint], &[]).unwrap()
+    }
+
+    #[test]
+    fn paper_roots_are_certified_by_the_count_in_few_factorisations() {
+        let v = paper();
+        for n in [8usize, 32] {
+            PROBES.with(|c| c.set(0));
+            let r = v.roots(n).unwrap();
+            let used = PROBES.with(|c| c.get());
+            // grid (n + 2) and about 7 per root; the former search took about 27 per root
+            assert!(used <= 9 * n + 4, "N = {n}: {used} factorisations");
+            for (k, &x) in r.iter().enumerate() {
+                assert_eq!(
+                    v.count_below(x * (1.0 - 1e-13)).unwrap(),
+                    k,
+                    "below root {k}"
+                );
+                assert_eq!(
+                    v.count_below(x * (1.0 + 1e-13)).unwrap(),
+                    k + 1,
+                    "above root {k}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn brent_finds_a_known_zero_to_a_few_ulps() {
+        // x = cos x: 0.7390851332151607 (the Dottie number)
+        let f = |x: f64| -> CoreResult<f64> { Ok(x.cos() - x) };
+        let z = brent_bracketed(f, 0.0, 1.0, 1.0, 1f64.cos() - 1.0).unwrap();
+        assert!(
+            (z - 0.739_085_133_215_160_6).abs() <= 4.0 * f64::EPSILON,
+            "{z}"
+        );
+        // a zero at an end of a flat-then-steep function still converges
+        let g = |x: f64| -> CoreResult<f64> { Ok((x - 0.1).powi(3) * 1e6) };
+        let z = brent_bracketed(g, 0.0, 4.0, -1e3, 3.9f64.powi(3) * 1e6).unwrap();
+        assert!((z - 0.1).abs() < 1e-5, "{z}");
+    }
+}
