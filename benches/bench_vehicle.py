@@ -8,6 +8,7 @@ Run: ``.venv/bin/python benches/bench_vehicle.py`` (prints medians and ratios).
 
 from __future__ import annotations
 
+import os
 import statistics
 import time
 
@@ -59,14 +60,22 @@ def main() -> None:
             n_modes=8, n_monitor=4, rel_tol=1e-6
         )
 
+    print(f"load average {os.getloadavg()[0]:.1f} (2 cores, shared: medians of many repeats)")
     c = core()
     pf, kind = numpy_way()
-    t_core = median_time(core, 41)
+    t_core = median_time(core, 201)
     t_np = median_time(numpy_way, 5)
+    t_roots = median_time(
+        lambda: flexlv.Vehicle(v.segments, v.joints, v.point_masses)._structure.roots(8), 201
+    )
+    t_ritz = median_time(lambda: flexlv.Vehicle(v.segments, v.joints, v.point_masses)._structure.ritz(8), 201)
     print(
         f"5 segments, 4 joints, 6 point masses, N = 8: thrust {c.thrust:.6e} N ({c.kind}); FE {pf:.6e} N ({kind})"
     )
-    print(f"  core (modes + Ritz + critical thrust): {t_core * 1e3:8.3f} ms median")
+    print(
+        f"  core (modes + Ritz + critical thrust): {t_core * 1e3:8.3f} ms median "
+        f"(roots {t_roots * 1e3:.3f} ms, modes + Ritz {t_ritz * 1e3:.3f} ms)"
+    )
     print(f"  numpy/scipy FE (120 elements):        {t_np * 1e3:8.3f} ms median  ratio {t_np / t_core:6.1f}x")
 
     pv = flexlv.Vehicle.paper_example()
@@ -75,13 +84,20 @@ def main() -> None:
         return flexlv.Vehicle(pv.segments, pv.joints).critical_thrust(n_modes=8)
 
     def paper_beam():
-        return flexlv.JointedBeam(0.2, 3000.0, 3000.0).ritz(8).critical_force()
+        return flexlv.JointedBeam(0.2, 3000.0, 3000.0).ritz(8).critical_force(n_monitor=4)
 
-    t_v = median_time(paper_vehicle, 41)
-    t_b = median_time(paper_beam, 41)
+    def paper_example():
+        return flexlv.Vehicle.paper_example().critical_thrust(n_modes=8, n_monitor=4)
+
+    t_v = median_time(paper_vehicle, 401)
+    t_e = median_time(paper_example, 401)
+    t_b = median_time(paper_beam, 401)
     print(
-        f"paper two-segment case, N = 8, from scratch: Vehicle {t_v * 1e3:.3f} ms, JointedBeam {t_b * 1e3:.3f} ms"
+        f"paper two-segment case, N = 8, n_monitor = 4, from scratch: Vehicle {t_v * 1e3:.3f} ms "
+        f"(Vehicle.paper_example() {t_e * 1e3:.3f} ms), JointedBeam {t_b * 1e3:.3f} ms; "
+        f"ratio Vehicle/JointedBeam {t_v / t_b:.2f}"
     )
+    print(f"load average {os.getloadavg()[0]:.1f}")
 
 
 if __name__ == "__main__":

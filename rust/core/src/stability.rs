@@ -606,25 +606,30 @@ pub fn critical_force<R: RitzMatrices + ?Sized>(
     };
 
     // 1. scan upward with a forecast-limited step
-    let (s0, _) = status(0.0)?;
+    // the status at the ends of the bracket is kept, not computed again (the same P0 gives the
+    // same eigenvalues)
+    let (s0, ev0) = status(0.0)?;
     if s0.unstable.is_some() {
         return Err(CoreError::NoConvergence {
             what: "critical force search (already unstable at P0 = 0)",
         });
     }
     let mut p_prev = 0.0;
-    let mut ind_prev = s0.indicators;
+    let mut ind_prev = s0.indicators.clone();
     let mut p_stable = 0.0;
+    let mut at_stable = (s0, ev0);
     let mut h = 2.0_f64;
     let p_unstable;
+    let at_unstable;
     loop {
         let h_max = 5.0 + 0.2 * p_prev;
         let h_min = 1e-3 * (1.0 + p_prev);
         h = h.clamp(h_min, h_max);
         let p = (p_prev + h).min(opts.p0_max);
-        let (st, _) = status(p)?;
+        let (st, ev) = status(p)?;
         if st.unstable.is_some() {
             p_unstable = p;
+            at_unstable = (st, ev);
             break;
         }
         // forecast the nearest event from the change of each indicator
@@ -636,18 +641,19 @@ pub fn critical_force<R: RitzMatrices + ?Sized>(
             }
         }
         p_stable = p;
+        ind_prev = st.indicators.clone();
+        at_stable = (st, ev);
         if p >= opts.p0_max {
             return Ok(Critical::none(n, opts.p0_max, with_damping));
         }
         h = (0.7 * dist).min(2.0 * h);
         p_prev = p;
-        ind_prev = st.indicators;
     }
 
     // 2. refine the bracket [p_stable, p_unstable]
     let (mut a, mut b) = (p_stable, p_unstable);
-    let (st_b, ev_b) = status(b)?;
-    let (kind, pair) = st_b.unstable.expect("unstable at b");
+    let (mut at_a, mut at_b) = (at_stable, at_unstable);
+    let (kind, pair) = at_b.0.unstable.expect("unstable at b");
     let event = |st: &Status, ev: &[c64]| -> f64 {
         match (damped, kind) {
             (false, Kind::Flutter) => {
@@ -659,8 +665,7 @@ pub fn critical_force<R: RitzMatrices + ?Sized>(
             (true, _) => st.threshold - ev.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max),
         }
     };
-    let (st_a, ev_a) = status(a)?;
-    let (mut fa, mut fb) = (event(&st_a, &ev_a), event(&st_b, &ev_b));
+    let (mut fa, mut fb) = (event(&at_a.0, &at_a.1), event(&at_b.0, &at_b.1));
     let mut side = 0i32;
     let mut iter = 0;
     while b - a > opts.rel_tol * b {
@@ -683,6 +688,7 @@ pub fn critical_force<R: RitzMatrices + ?Sized>(
         let fx = event(&st, &ev);
         if st.unstable.is_some() {
             b = x;
+            at_b = (st, ev);
             fb = if fx < 0.0 { fx } else { -f64::MIN_POSITIVE };
             if side == 1 {
                 fa *= 0.5;
@@ -690,6 +696,7 @@ pub fn critical_force<R: RitzMatrices + ?Sized>(
             side = 1;
         } else {
             a = x;
+            at_a = (st, ev);
             fa = if fx > 0.0 { fx } else { f64::MIN_POSITIVE };
             if side == -1 {
                 fb *= 0.5;
@@ -702,7 +709,7 @@ pub fn critical_force<R: RitzMatrices + ?Sized>(
     }
 
     // 3. classify just above P0cr and read the frequency where the pair meets
-    let (st_b, ev_b) = status(b)?;
+    let (st_b, ev_b) = &at_b;
     let (kind, pair) = st_b.unstable.unwrap_or((kind, pair));
     let frequency = match kind {
         Kind::Divergence | Kind::None => 0.0,
@@ -712,7 +719,7 @@ pub fn critical_force<R: RitzMatrices + ?Sized>(
                 let j = pair.1 - 1;
                 0.5 * (ev_b[i].im + ev_b[j].im) / dyn_.omega1
             } else {
-                let (_, ev_a) = status(a)?;
+                let ev_a = &at_a.1;
                 let i = pair.0 - 1;
                 let j = pair.1 - 1;
                 let mu_meet = 0.25 * (ev_a[i].re + ev_a[j].re + ev_b[i].re + ev_b[j].re);
