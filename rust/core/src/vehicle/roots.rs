@@ -18,8 +18,9 @@
 //!    where J(λ) > k. Between two roots f keeps its sign, so g is ±f, as smooth as f, with its
 //!    only zero at the root; and the bracket Brent keeps is always the one across which the
 //!    count steps, even where round-off flips the sign of f next to the root. It stops when the
-//!    bracket is 4 ulps wide: the root comes with its proof, J = k just below and k + 1 just
-//!    above.
+//!    bracket is 4 ulps wide — or, where the round-off of the factorisation hides the root
+//!    itself, 1e-12 (relative) wide after four more steps: the root comes with its proof, J = k
+//!    just below and k + 1 just above.
 //!
 //! At N = 8 the paper's vehicle takes about 8 factorisations per root (the grid included), a
 //! third of what bisection on the count to one root per interval and Brent's method there took.
@@ -38,6 +39,15 @@ const MAX_SPLITS: usize = 200;
 
 /// Most iterations of Brent's method for one root (it needs about 6; bisection alone, 60).
 const MAX_BRENT: usize = 200;
+
+/// A bracket this narrow (relative) ends Brent's method after at most [`MAX_FINE`] more steps,
+/// 4 ulps wide or not: closer than that a root may lie in the round-off of the factorisation
+/// (seen: ±6e-13 with point masses), where the count and f flip at random and more steps only
+/// wander.
+const FINE: f64 = 1e-12;
+
+/// Steps of Brent's method allowed once the bracket is [`FINE`] (a clean root needs 2 or 3).
+const MAX_FINE: usize = 4;
 
 /// The count and the root function at one trial λ.
 #[derive(Debug, Clone, Copy)]
@@ -173,7 +183,8 @@ impl Vehicle {
 }
 
 /// Brent's method (the ALGOL 60 procedure `zero` of Brent 1973, ch. 4, with t = 0): the zero of
-/// `f` in `[a, b]` where `f(a)` and `f(b)` have opposite signs, to a bracket of 4 ulps.
+/// `f` in `[a, b]` where `f(a)` and `f(b)` have opposite signs, to a bracket of 4 ulps, or of
+/// [`FINE`] (relative) when the last [`MAX_FINE`] steps inside that did not get it to 4 ulps.
 fn brent_bracketed(
     mut f: impl FnMut(f64) -> CoreResult<f64>,
     a0: f64,
@@ -185,6 +196,7 @@ fn brent_bracketed(
     let (mut c, mut fc) = (a, fa);
     let mut d = b - a;
     let mut e = d;
+    let mut fine = 0;
     for _ in 0..MAX_BRENT {
         if (fb > 0.0) == (fc > 0.0) {
             c = a;
@@ -202,7 +214,10 @@ fn brent_bracketed(
         }
         let tol = 2.0 * f64::EPSILON * b.abs();
         let m = 0.5 * (c - b);
-        if m.abs() <= tol || fb == 0.0 {
+        if (c - b).abs() <= FINE * b.abs() {
+            fine += 1;
+        }
+        if m.abs() <= tol || fb == 0.0 || fine > MAX_FINE {
             return Ok(b);
         }
         if e.abs() < tol || fa.abs() <= fb.abs() {
@@ -291,6 +306,63 @@ mod tests {
                     "above root {k}"
                 );
             }
+        }
+    }
+
+    #[test]
+    fn roots_hidden_in_round_off_end_at_a_narrow_certified_bracket() {
+        // the 5-segment vehicle of the benches: its lowest root sits in ±6e-13 of round-off
+        let seg = |length, ei, mass_per_length| Segment {
+            length,
+            ei,
+            mass_per_length,
+        };
+        let joint = |kr, ks| Joint {
+            kr,
+            ks,
+            cr: 0.0,
+            cs: 0.0,
+        };
+        let pm = |x, mass, inertia| crate::vehicle::PointMass { x, mass, inertia };
+        let v = Vehicle::new(
+            &[
+                seg(3.0, 2e9, 300.0),
+                seg(5.0, 6e9, 700.0),
+                seg(6.0, 1.2e10, 1200.0),
+                seg(8.0, 2.5e10, 2000.0),
+                seg(6.0, 3e10, 2400.0),
+            ],
+            &[
+                joint(5e8, 4e9),
+                joint(9e8, 8e9),
+                joint(2e9, 1.5e10),
+                joint(4e9, 3e10),
+            ],
+            &[
+                pm(0.8, 500.0, 40.0),
+                pm(3.0, 300.0, 20.0),
+                pm(8.0, 900.0, 90.0),
+                pm(14.0, 1200.0, 150.0),
+                pm(22.0, 1500.0, 200.0),
+                pm(28.0, 3000.0, 600.0),
+            ],
+        )
+        .unwrap();
+        PROBES.with(|c| c.set(0));
+        let r = v.roots(8).unwrap();
+        let used = PROBES.with(|c| c.get());
+        assert!(used <= 100, "{used} factorisations");
+        for (k, &x) in r.iter().enumerate() {
+            assert_eq!(
+                v.count_below(x * (1.0 - 2e-12)).unwrap(),
+                k,
+                "below root {k}"
+            );
+            assert_eq!(
+                v.count_below(x * (1.0 + 2e-12)).unwrap(),
+                k + 1,
+                "above root {k}"
+            );
         }
     }
 
