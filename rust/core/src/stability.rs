@@ -75,9 +75,9 @@ pub const OUTCOMES: [(i8, &str); 4] = [
 /// Reusable buffers for repeated real eigenvalue problems of one size.
 ///
 /// The eigenvalues come from nalgebra's real Schur decomposition (Householder reduction to
-/// Hessenberg form, implicit double-shift QR), a few times faster than faer's `evd_real` at the
-/// sizes of a Ritz model (2N ≤ 64 for N ≤ 32); both are backward stable, so the growth threshold
-/// of the module documentation holds for either. The double-shift QR without exceptional shifts
+/// Hessenberg form, implicit double-shift QR), about twice as fast as faer's `evd_real` for an
+/// 8×8 matrix (1.5× at 16 and 32, on par at 64); both are backward stable, so the growth
+/// threshold of the module documentation holds for either. The double-shift QR without exceptional shifts
 /// can stall on rare matrices: its sweeps are bounded (30 per eigenvalue, as LAPACK's `dlahqr`),
 /// and a matrix it does not finish goes to faer's `evd_real` (sequential, buffers kept here).
 pub struct EigenWorkspace {
