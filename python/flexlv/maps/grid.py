@@ -84,6 +84,30 @@ KIND_DIVERGENCE: int = _core.CODE_DIVERGENCE
 KIND_NONE: int = _core.CODE_NONE  # no instability up to p0_max (p0cr = inf): a result
 KIND_FAILED: int = _core.CODE_FAILED  # the solve failed (p0cr = inf), the reason in `.error`
 KIND_NAMES: dict[int, str] = dict(_core.OUTCOMES)
+
+
+def outcome_variables(dims: tuple[str, ...], kind_code: np.ndarray, modes: np.ndarray) -> dict:
+    """The labelled ``kind`` (CF flag variable of the core's outcome codes) and ``modes`` (1-based,
+    dimension ``mode`` last) of a map, as ``xarray.Dataset`` data variables."""
+    codes = sorted(KIND_NAMES)
+    return {
+        "kind": (
+            dims,
+            np.asarray(kind_code).astype(np.int8),
+            {
+                "long_name": "outcome",
+                "flag_values": np.array(codes, dtype=np.int8),
+                "flag_meanings": " ".join(KIND_NAMES[c] for c in codes),
+            },
+        ),
+        "modes": (
+            dims + ("mode",),
+            np.asarray(modes).astype(np.int16),
+            {"long_name": "modes involved (1-based)", "description": "0 for none and failed"},
+        ),
+    }
+
+
 #: Most configurations of one map (the core's batch bound).
 MAX_CONFIGURATIONS: int = _core.MAX_BATCH
 #: Longest failure reason kept per configuration (characters).
@@ -691,7 +715,6 @@ class StabilityMap:
         import xarray as xr
 
         dims = ("l1", "kr", "ks")
-        codes = sorted(KIND_NAMES)
         coords = {
             "l1": ("l1", self.l1, {"long_name": "joint position from the nose", "units": "L"}),
             "kr": ("kr", self.kr, {"long_name": "rotational joint stiffness", "units": "EI/L"}),
@@ -708,20 +731,7 @@ class StabilityMap:
                     "description": f"P0cr L^2/EI; inf where none up to p0_max = {self.p0_max:g} or failed",
                 },
             ),
-            "kind": (
-                dims,
-                self.kind_code.astype(np.int8),
-                {
-                    "long_name": "outcome",
-                    "flag_values": np.array(codes, dtype=np.int8),
-                    "flag_meanings": " ".join(KIND_NAMES[c] for c in codes),
-                },
-            ),
-            "modes": (
-                dims + ("mode",),
-                self.modes.astype(np.int16),
-                {"long_name": "modes involved (1-based)", "description": "0 for none and failed"},
-            ),
+            **outcome_variables(dims, self.kind_code, self.modes),
             "frequency": (
                 dims,
                 self.frequency,

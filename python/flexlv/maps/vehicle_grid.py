@@ -51,6 +51,7 @@ from flexlv._work import (
     run_grid,
 )
 from flexlv.dynamics.vehicle import Joint, PointMass, Segment, Vehicle, _damping_list
+from flexlv.maps.grid import outcome_variables
 
 __all__ = [
     "MAX_VEHICLE_MAP_POINTS",
@@ -478,27 +479,13 @@ class VehicleStabilityMap:
             key = (m.group(1), m.group(3))
             coords[dim] = (dim, v, {"long_name": _DESCRIPTION[key], "parameter": name, "units": UNITS[key]})
         coords["mode"] = ("mode", np.array([1, 2], dtype=np.int16), {"long_name": "first / second mode"})
-        codes = sorted(_NAMES)
         data = {
             "thrust": (
                 dims,
                 self.thrust,
                 {"long_name": "critical thrust", "units": "N", "description": "inf: none; NaN: failed"},
             ),
-            "kind": (
-                dims,
-                self.kind_code,
-                {
-                    "long_name": "outcome",
-                    "flag_values": np.array(codes, dtype=np.int8),
-                    "flag_meanings": " ".join(_NAMES[c] for c in codes),
-                },
-            ),
-            "modes": (
-                dims + ("mode",),
-                self.modes.astype(np.int16),
-                {"long_name": "modes involved (1-based)", "description": "0 for none and failed"},
-            ),
+            **outcome_variables(dims, self.kind_code, self.modes),
             "frequency": (
                 dims,
                 self.frequency,
