@@ -160,3 +160,44 @@ def test_non_numbers_are_type_errors():
         J(True, 1.0)
     with pytest.raises(TypeError, match=r"segments\[0\]"):
         flexlv.Vehicle([(1.0, 1e9, 10.0)])
+
+
+def test_point_masses_may_cut_pieces_down_to_the_core_limit():
+    """Just above the core's shortest piece a mass next to a joint (or another mass) works, with
+    orthonormal modes and frequencies that move linearly with the distance; just below it is a
+    ValueError naming the field and the allowed distance."""
+    min_piece = flexlv._core.VEHICLE_MIN_PIECE
+    segs = [S(5.0, 2e10, 800.0), S(7.0, 6e10, 1600.0)]
+    joints = [J(kr=50 * 2e10 / 12, ks=500 * 2e10 / 12**3)]
+    w0 = flexlv.Vehicle(segs, joints, [P(5.0, 2000.0, 300.0)]).natural_frequencies(8)
+    slopes = []
+    for d in (1e-5, 1.01 * min_piece):
+        v = flexlv.Vehicle(segs, joints, [P(5.0 - d * 12.0, 2000.0, 300.0)])
+        m = v.model(8)
+        assert np.allclose(m.mass, np.eye(8), rtol=0, atol=1e-12)
+        slopes.append(np.max(np.abs(v.natural_frequencies(8) / w0 - 1)) / d)
+    assert slopes[1] == pytest.approx(slopes[0], rel=1e-3)
+    for x in (5.0 - 0.99 * min_piece * 12.0, 5.0 + 0.99 * min_piece * 12.0):
+        with pytest.raises(ValueError, match=r"point_masses\[1\]\.x .*exactly at the segment end x = 5"):
+            flexlv.Vehicle(segs, joints, [P(1.0, 10.0), P(x, 2000.0)])
+    near = [P(2.0, 1000.0), P(2.0 + 1.01 * min_piece * 12.0, 1000.0)]
+    assert flexlv.Vehicle(segs, joints, near).natural_frequencies(3)[0] > 0
+    with pytest.raises(ValueError, match=r"point_masses\[1\]\.x .*at least .* from point_masses\[0\]"):
+        flexlv.Vehicle(segs, joints, [P(2.0, 1000.0), P(2.0 + 0.99 * min_piece * 12.0, 1000.0)])
+    # a mass exactly at a segment end stays allowed
+    flexlv.Vehicle(segs, joints, [P(0.0, 10.0), P(5.0, 10.0), P(12.0, 10.0)])
+
+
+def test_a_short_segment_with_rigid_joints_is_the_uniform_beam():
+    """A uniform beam cut into segments in length ratio 1e-3 by rigid joints has the one-segment
+    beam's frequencies and critical thrust to 1e-12 (and the FE oracle agrees to its own
+    discretisation error)."""
+    rigid = J(kr=math.inf, ks=math.inf)
+    one = flexlv.Vehicle([S(12.0, 2e10, 800.0)], [], [])
+    cut = flexlv.Vehicle([S(6.0, 2e10, 800.0), S(0.006, 2e10, 800.0), S(5.994, 2e10, 800.0)], [rigid, rigid], [])
+    assert np.allclose(cut.natural_frequencies(8), one.natural_frequencies(8), rtol=1e-12, atol=0)
+    a = cut.model(8).critical_force(n_monitor=4, rel_tol=1e-13).p0
+    b = one.model(8).critical_force(n_monitor=4, rel_tol=1e-13).p0
+    assert a == pytest.approx(b, rel=1e-12)
+    fe = FiniteElementVehicle.of(cut, n_elements=200).natural_frequencies(8)
+    assert np.allclose(fe, cut.natural_frequencies(8), rtol=1e-5, atol=0)

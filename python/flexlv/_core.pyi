@@ -305,6 +305,8 @@ class _PointMassLike(Protocol):
     @property
     def inertia(self) -> float: ...
 
+VEHICLE_MIN_PIECE: float
+
 class VehicleStructure:
     def __init__(
         self,

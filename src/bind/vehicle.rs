@@ -384,6 +384,7 @@ impl PyVehicleRitz {
 
 /// Registers the vehicle classes.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("VEHICLE_MIN_PIECE", flexlv_core::vehicle::layout::MIN_PIECE)?;
     m.add_class::<PyVehicleStructure>()?;
     m.add_class::<PyVehicleRitz>()?;
     m.add_class::<PyCriticalThrust>()?;

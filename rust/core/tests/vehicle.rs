@@ -283,3 +283,193 @@ fn one_segment_any_mode_count_gives_the_uniform_roots() {
         }
     }
 }
+
+const UNIFORM: [f64; 4] = [
+    4.730040744862704,
+    7.853204624095838,
+    10.995607838001671,
+    14.137165491257464,
+];
+
+/// A uniform beam cut into segments in length ratio 1e-3 (and ~1e-4) by rigid joints is the
+/// one-segment beam: roots, Ritz matrices and critical thrust to ~1e-12 (the short piece costs
+/// no digits; the scaled basis alone lost ~(ℓ'/ℓ)³·ε, 1e-8 at 1e-3).
+#[test]
+fn short_segments_with_rigid_joints_are_one_segment() {
+    let (ei, m) = (2e10, 800.0);
+    let rigid = joint(f64::INFINITY, f64::INFINITY);
+    let one = Vehicle::new(&[seg(12.0, ei, m)], &[], &[]).unwrap();
+    let r1 = VehicleRitz::new(&one, 8).unwrap();
+    let c1 = one.critical_thrust(&r1, 4, None, 2000.0, 1e-13).unwrap();
+    for segs in [
+        vec![seg(6.0, ei, m), seg(0.006, ei, m), seg(5.994, ei, m)],
+        vec![seg(0.006, ei, m), seg(11.994, ei, m)],
+        vec![seg(6.0, ei, m), seg(7e-4, ei, m), seg(6.0 - 7e-4, ei, m)],
+    ] {
+        let v = Vehicle::new(&segs, &vec![rigid; segs.len() - 1], &[]).unwrap();
+        let r = v.roots(8).unwrap();
+        for k in 0..4 {
+            assert!(rel(r[k], UNIFORM[k]) < 1e-12, "{} vs {}", r[k], UNIFORM[k]);
+        }
+        for (x, y) in r.iter().zip(&r1.modes.lam) {
+            assert!(rel(*x, *y) < 1e-12, "{x} vs {y}");
+        }
+        let rv = VehicleRitz::new(&v, 8).unwrap();
+        for i in 0..8 {
+            let s = (rv.modes.value(i, 0.0, 0) * r1.modes.value(i, 0.0, 0)).signum();
+            for j in 0..8 {
+                let sj = (rv.modes.value(j, 0.0, 0) * r1.modes.value(j, 0.0, 0)).signum();
+                for (a, b, name) in [
+                    (&rv.m, &r1.m, "M"),
+                    (&rv.k0, &r1.k0, "K0"),
+                    (&rv.g, &r1.g, "G"),
+                    (&rv.f, &r1.f, "F"),
+                ] {
+                    let scale = b[(i, i)].abs().max(b[(j, j)].abs()).max(1.0);
+                    assert!(
+                        (s * sj * a[(i, j)] - b[(i, j)]).abs() < 1e-12 * scale,
+                        "{name}[{i},{j}] {} vs {}",
+                        a[(i, j)],
+                        b[(i, j)]
+                    );
+                }
+            }
+        }
+        let c = v.critical_thrust(&rv, 4, None, 2000.0, 1e-13).unwrap();
+        assert_eq!(c.kind, c1.kind);
+        assert!(
+            rel(c.p0_bar, c1.p0_bar) < 1e-12,
+            "{} vs {}",
+            c.p0_bar,
+            c1.p0_bar
+        );
+    }
+}
+
+/// The shortest piece a point mass may cut: just above the limit a mass next to a joint works and
+/// moves the frequencies by O(distance) from the mass at the joint (continuity, no lost digits);
+/// just below it is refused naming `point_masses[i].x`.
+#[test]
+fn point_masses_may_cut_pieces_down_to_the_limit() {
+    use flexlv_core::vehicle::layout::MIN_PIECE;
+    let (ei, m) = (2e10, 800.0);
+    let segs = [seg(5.0, ei, m), seg(7.0, 3.0 * ei, 2.0 * m)];
+    let j = [joint(50.0 * ei / 12.0, 500.0 * ei / 1728.0)];
+    let pm = |x: f64| PointMass {
+        x,
+        mass: 2000.0,
+        inertia: 300.0,
+    };
+    let at = Vehicle::new(&segs, &j, &[pm(5.0)]).unwrap();
+    let r0 = at.roots(8).unwrap();
+    let mut slope = Vec::new();
+    for d in [1e-4, 1e-5, 1.01 * MIN_PIECE] {
+        let v = Vehicle::new(&segs, &j, &[pm(5.0 - d * 12.0)]).unwrap();
+        let r = v.roots(8).unwrap();
+        let dev = r
+            .iter()
+            .zip(&r0)
+            .map(|(a, b)| rel(*a, *b))
+            .fold(0.0, f64::max);
+        slope.push(dev / d);
+        let ritz = VehicleRitz::new(&v, 8).unwrap();
+        for i in 0..8 {
+            for k in 0..8 {
+                let e = if i == k { 1.0 } else { 0.0 };
+                assert!((ritz.m[(i, k)] - e).abs() < 1e-12, "M at d = {d}");
+            }
+        }
+    }
+    // the change is linear in the distance down to the limit (the slope converges like d): no
+    // digits lost however short the piece
+    assert!((slope[0] / slope[2] - 1.0).abs() < 1e-2, "slopes {slope:?}");
+    assert!((slope[1] / slope[2] - 1.0).abs() < 1e-3, "slopes {slope:?}");
+    for (x, what) in [
+        (5.0 - 0.99 * MIN_PIECE * 12.0, "from the joint"),
+        (5.0 + 0.99 * MIN_PIECE * 12.0, "aft of the joint"),
+    ] {
+        let e = Vehicle::new(&segs, &j, &[pm(2.0), pm(x)]).unwrap_err();
+        assert_eq!(
+            (e.list, e.index, e.field),
+            ("point_masses", 1, "x"),
+            "{what}"
+        );
+        assert!(e.to_string().contains("point_masses[1].x"), "{e}");
+    }
+    // two point masses just above and just below the limit apart
+    let two = |d: f64| Vehicle::new(&segs, &j, &[pm(2.0), pm(2.0 + d * 12.0)]);
+    assert!(two(1.01 * MIN_PIECE).is_ok());
+    let e = two(0.99 * MIN_PIECE).unwrap_err();
+    assert_eq!((e.list, e.index, e.field), ("point_masses", 1, "x"));
+    // a mass exactly at a segment end stays allowed
+    assert!(Vehicle::new(&segs, &j, &[pm(5.0), pm(12.0), pm(0.0)]).is_ok());
+}
+
+fn ratio_vehicle(lengths: &[f64], ei: &[f64], mu: &[f64], joints: &[(f64, f64)]) -> Vehicle {
+    let segs: Vec<Segment> = (0..lengths.len())
+        .map(|i| seg(lengths[i], 1e10 * ei[i], 500.0 * mu[i]))
+        .collect();
+    let l: f64 = lengths.iter().sum();
+    let js: Vec<Joint> = joints
+        .iter()
+        .map(|&(kr, ks)| joint(kr * 1e10 / l, ks * 1e10 / l.powi(3)))
+        .collect();
+    Vehicle::new(&segs, &js, &[]).unwrap()
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 24, ..Default::default() })]
+
+    /// Random vehicles whose segment lengths (and EI, mass) differ by up to 1e3: M = I,
+    /// K0 = diag ω², and the count steps by one exactly at every root (no root skipped or
+    /// doubled), and the same vehicle with its longest segment cut in two by a rigid joint (a
+    /// different chain) has the same roots.
+    #[test]
+    fn length_ratios_to_1e3_cost_no_digits(
+        lexp in proptest::collection::vec(0.0f64..3.0, 3..6),
+        eexp in proptest::collection::vec(-1.0f64..1.0, 6),
+        mexp in proptest::collection::vec(-1.0f64..1.0, 6),
+        kexp in proptest::collection::vec((1.0f64..5.0, 1.0f64..5.0), 5),
+        cut in 0.2f64..0.8,
+    ) {
+        let ns = lexp.len();
+        let lengths: Vec<f64> = lexp.iter().map(|e| 10f64.powf(-e)).collect();
+        let ei: Vec<f64> = eexp[..ns].iter().map(|e| 10f64.powf(1.5 * e)).collect();
+        let mu: Vec<f64> = mexp[..ns].iter().map(|e| 10f64.powf(1.5 * e)).collect();
+        let js: Vec<(f64, f64)> = kexp[..ns - 1].iter().map(|&(a, b)| (10f64.powf(a), 10f64.powf(b))).collect();
+        let v = ratio_vehicle(&lengths, &ei, &mu, &js);
+        let r = VehicleRitz::new(&v, 8).unwrap();
+        let lam = &r.modes.lam;
+        let wmax = lam[7].powi(4);
+        for i in 0..8 {
+            for j in 0..8 {
+                let e = if i == j { 1.0 } else { 0.0 };
+                proptest::prop_assert!((r.m[(i, j)] - e).abs() < 1e-10, "M[{},{}] = {}", i, j, r.m[(i, j)]);
+                let k = if i == j { lam[i].powi(4) } else { 0.0 };
+                proptest::prop_assert!((r.k0[(i, j)] - k).abs() < 1e-10 * wmax, "K0[{},{}]", i, j);
+            }
+        }
+        for (k, &x) in lam.iter().enumerate() {
+            proptest::prop_assert_eq!(v.count_below(x * (1.0 - 1e-9)).unwrap(), k);
+            proptest::prop_assert_eq!(v.count_below(x * (1.0 + 1e-9)).unwrap(), k + 1);
+        }
+        // the longest segment cut in two by a rigid joint: the same roots
+        let big = (0..ns).max_by(|&a, &b| lengths[a].total_cmp(&lengths[b])).unwrap();
+        let mut l2 = lengths.clone();
+        l2[big] = cut * lengths[big];
+        l2.insert(big + 1, (1.0 - cut) * lengths[big]);
+        let mut e2 = ei.clone();
+        e2.insert(big + 1, ei[big]);
+        let mut m2 = mu.clone();
+        m2.insert(big + 1, mu[big]);
+        let segs: Vec<Segment> = (0..l2.len()).map(|i| seg(l2[i], 1e10 * e2[i], 500.0 * m2[i])).collect();
+        let l: f64 = lengths.iter().sum();
+        let mut j2: Vec<Joint> = js.iter().map(|&(kr, ks)| joint(kr * 1e10 / l, ks * 1e10 / l.powi(3))).collect();
+        j2.insert(big, joint(f64::INFINITY, f64::INFINITY));
+        let w = Vehicle::new(&segs, &j2, &[]).unwrap();
+        let rw = w.roots(8).unwrap();
+        for (a, b) in rw.iter().zip(lam) {
+            proptest::prop_assert!(rel(*a, *b) < 1e-11, "{} vs {}", a, b);
+        }
+    }
+}

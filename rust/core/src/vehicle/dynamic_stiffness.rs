@@ -25,6 +25,7 @@
 //! logarithm, so that no vehicle overflows it.
 
 use super::layout::{Link, Vehicle};
+use super::short_piece;
 use crate::error::{CoreError, CoreResult};
 use crate::modes::{clamped_count, end_matrices};
 use nalgebra::{Matrix2, Matrix4, Vector2};
@@ -63,8 +64,8 @@ pub(crate) fn piece_stiffness(beta: f64, len: f64, e: f64, r: f64) -> CoreResult
     })
 }
 
-/// Springs stiffer than this (scaled κ) are rewritten as mean and difference DOFs before the
-/// factorisation, so that their κ never meets the O(1) entries in a subtraction.
+/// Springs stiffer than this (scaled κ) are carried as the difference DOF d = u_aft − u_fore,
+/// scaled by 1/√κ, so that their κ never meets the O(1) entries in a subtraction.
 const STIFF_SPRING: f64 = 1e2;
 
 /// The result of one factorisation at λ.
@@ -78,119 +79,216 @@ pub(crate) struct Factor {
     pub(crate) log_abs: f64,
 }
 
-/// The assembled dynamic stiffness at λ in station DOFs, with stiff springs in mean/difference
-/// form (the congruence T, returned as the list of (p, q) pairs it acts on).
+/// A station DOF (w or θ/λ) as a linear combination of the assembled DOFs: a range of
+/// (DOF, coefficient) pairs in [`Combos`].
+pub(crate) type Combo = core::ops::Range<usize>;
+
+/// The (DOF, coefficient) pairs of all station combinations, in one buffer.
+#[derive(Default)]
+pub(crate) struct Combos(Vec<(usize, f64)>);
+
+impl Combos {
+    /// A new combination Σ aₚ·(combination p) + Σ c·z_i (equal DOFs merged).
+    fn sum(&mut self, parts: &[(f64, &Combo)], units: &[(usize, f64)]) -> Combo {
+        let start = self.0.len();
+        for &(a, r) in parts {
+            for idx in r.clone() {
+                let (i, c) = self.0[idx];
+                self.add(start, i, a * c);
+            }
+        }
+        for &(i, c) in units {
+            self.add(start, i, c);
+        }
+        start..self.0.len()
+    }
+
+    fn add(&mut self, start: usize, i: usize, c: f64) {
+        match self.0[start..].iter_mut().find(|e| e.0 == i) {
+            Some(e) => e.1 += c,
+            None => self.0.push((i, c)),
+        }
+    }
+
+    /// The pairs of one combination.
+    pub(crate) fn get(&self, c: &Combo) -> &[(usize, f64)] {
+        &self.0[c.clone()]
+    }
+}
+
+/// Adds the local block `kl` on the local DOFs `dofs` (each a combination of assembled DOFs):
+/// K += Lᵀ·kl·L.
+fn scatter<const N: usize>(
+    k: &mut faer::Mat<f64>,
+    combos: &Combos,
+    dofs: [&Combo; N],
+    kl: &[[f64; N]; N],
+) {
+    for (a, da) in dofs.iter().enumerate() {
+        for (b, db) in dofs.iter().enumerate() {
+            let v = kl[a][b];
+            if v == 0.0 {
+                continue;
+            }
+            for &(i, ci) in combos.get(da) {
+                for &(j, cj) in combos.get(db) {
+                    k[(i, j)] += ci * v * cj;
+                }
+            }
+        }
+    }
+}
+
+/// The assembled dynamic stiffness at λ in the DOFs z of the module docs: every station's
+/// (w, θ/λ) is a combination of them, a short piece's relative DOFs are two of them.
 pub(crate) struct Assembled {
     pub(crate) k: faer::Mat<f64>,
-    pub(crate) stiff_pairs: Vec<(usize, usize)>,
+    /// the combinations' pairs
+    pub(crate) combos: Combos,
+    /// per station: (w, θ/λ) as combinations of the DOFs
+    pub(crate) stations: Vec<[Combo; 2]>,
+    /// per piece short at λ: its relative DOFs (δw, δθ/λ) as (DOF, scale) pairs
+    pub(crate) relative: Vec<Option<[(usize, f64); 2]>>,
     pub(crate) j0: usize,
+    /// log |Π det A_p| − 2·Σ log(DOF scales), so that det(K_z)·Π det A_p is the root function
     pub(crate) log_det_a: f64,
     pub(crate) sign_a: f64,
 }
 
 impl Vehicle {
-    /// DOF indices (w, θ/λ) of every station; a rigid sense of a joint shares its DOF.
-    pub(crate) fn dof_map(&self) -> (Vec<[usize; 2]>, usize) {
-        let mut idx = Vec::with_capacity(self.stations.len());
-        idx.push([0, 1]);
-        let mut next = 2;
-        for link in &self.links {
-            let prev = *idx.last().expect("nonempty");
-            let mut new = |share: bool, old: usize| {
-                if share {
-                    old
-                } else {
-                    next += 1;
-                    next - 1
-                }
-            };
-            let e = match *link {
-                Link::Piece(_) => [new(false, 0), new(false, 0)],
+    /// Number of DOFs of the assembled dynamic stiffness: 2 per station, a rigid sense of a joint
+    /// sharing its DOF.
+    pub(crate) fn dof_count(&self) -> usize {
+        2 + self
+            .links
+            .iter()
+            .map(|l| match *l {
+                Link::Piece(_) => 2,
                 Link::Joint { ks, kr, .. } => {
-                    let w = new(ks == f64::INFINITY, prev[0]);
-                    let t = new(kr == f64::INFINITY, prev[1]);
-                    [w, t]
+                    usize::from(ks != f64::INFINITY) + usize::from(kr != f64::INFINITY)
                 }
-            };
-            idx.push(e);
-        }
-        (idx, next)
+            })
+            .sum::<usize>()
     }
 
     /// Assembles the dynamic stiffness at λ (see the module docs).
     pub(crate) fn assemble(&self, lam: f64) -> CoreResult<Assembled> {
-        let (idx, n) = self.dof_map();
+        let n = self.dof_count();
         let mut k = faer::Mat::<f64>::zeros(n, n);
-        for (s, st) in self.stations.iter().enumerate() {
-            k[(idx[s][0], idx[s][0])] -= lam * st.mass;
-            k[(idx[s][1], idx[s][1])] -= lam * lam * lam * st.inertia;
-        }
+        let mut cb = Combos(Vec::with_capacity(4 * n));
+        let mut stations: Vec<[Combo; 2]> = Vec::with_capacity(self.stations.len());
+        let s0 = [cb.sum(&[], &[(0, 1.0)]), cb.sum(&[], &[(1, 1.0)])];
+        stations.push(s0);
+        let mut relative = vec![None; self.pieces.len()];
+        let mut next = 2;
         let mut j0 = 0;
         let mut log_det_a = 0.0;
         let mut sign_a = 1.0;
-        let mut stiff_pairs = Vec::new();
-        let mut stiff_kappa = Vec::new();
-        for (s, link) in self.links.iter().enumerate() {
-            let (a, b) = (idx[s], idx[s + 1]);
-            match *link {
+        for (si, link) in self.links.iter().enumerate() {
+            let [fw, ft] = stations[si].clone();
+            let aft: [Combo; 2] = match *link {
                 Link::Piece(ip) => {
                     let pc = &self.pieces[ip];
                     let beta = pc.r * lam;
-                    j0 += clamped_count(beta * pc.len);
-                    let m = piece_stiffness(beta, pc.len, pc.e, pc.r)?;
-                    log_det_a += m.log_det_a;
-                    sign_a *= m.sign_a;
-                    let dofs = [a[0], a[1], b[0], b[1]];
-                    for i in 0..4 {
-                        for j in 0..4 {
-                            let v = match (i < 2, j < 2) {
+                    let nu = beta * pc.len;
+                    let h = lam * pc.len;
+                    if short_piece::is_short(nu) && pc.e / (h * h * h) > STIFF_SPRING {
+                        // (SR.4) in (w_a, θ_a/λ, ẑw, ẑθ): e/h³·D·K_ξ·D
+                        let (kx, _) = short_piece::stiffness_xi(nu);
+                        let (sw, st) = (h * h.sqrt(), h.sqrt());
+                        let d = [1.0, h, h * st, h * st];
+                        let f = pc.e / (h * h * h);
+                        let kl: [[f64; 4]; 4] = core::array::from_fn(|i| {
+                            core::array::from_fn(|j| f * d[i] * kx[i][j] * d[j])
+                        });
+                        // kl is in the scaled ẑ; the stations carry δw = sw·ẑw, δθ/λ = st·ẑθ
+                        let zw = cb.sum(&[], &[(next, 1.0)]);
+                        let zt = cb.sum(&[], &[(next + 1, 1.0)]);
+                        scatter(&mut k, &cb, [&fw, &ft, &zw, &zt], &kl);
+                        relative[ip] = Some([(next, sw), (next + 1, st)]);
+                        // log |det A| − 2·log(sw·st), sign −1 (no clamped frequency below ν = 1)
+                        log_det_a += short_piece::log_det_a_scaled(nu, pc.r);
+                        sign_a = -sign_a;
+                        // w_b = w_a + h·θ_a/λ + δw, θ_b/λ = θ_a/λ + δθ/λ
+                        let w = cb.sum(&[(1.0, &fw), (h, &ft)], &[(next, sw)]);
+                        let t = cb.sum(&[(1.0, &ft)], &[(next + 1, st)]);
+                        next += 2;
+                        [w, t]
+                    } else if short_piece::is_short(nu) {
+                        // short but not stiff (e/h³ ≤ STIFF_SPRING): the series stiffness taken
+                        // back to station DOFs costs at most ~STIFF_SPRING·ε
+                        let kq = short_piece::stiffness_ends(nu);
+                        let d = [1.0, h, 1.0, h];
+                        let f = pc.e / (h * h * h);
+                        let kl: [[f64; 4]; 4] = core::array::from_fn(|i| {
+                            core::array::from_fn(|j| f * d[i] * kq[i][j] * d[j])
+                        });
+                        let w = cb.sum(&[], &[(next, 1.0)]);
+                        let t = cb.sum(&[], &[(next + 1, 1.0)]);
+                        next += 2;
+                        scatter(&mut k, &cb, [&fw, &ft, &w, &t], &kl);
+                        log_det_a += short_piece::log_det_a(nu).0;
+                        sign_a = -sign_a;
+                        [w, t]
+                    } else {
+                        j0 += clamped_count(nu);
+                        let m = piece_stiffness(beta, pc.len, pc.e, pc.r)?;
+                        log_det_a += m.log_det_a;
+                        sign_a *= m.sign_a;
+                        let w = cb.sum(&[], &[(next, 1.0)]);
+                        let t = cb.sum(&[], &[(next + 1, 1.0)]);
+                        next += 2;
+                        let kl: [[f64; 4]; 4] = core::array::from_fn(|i| {
+                            core::array::from_fn(|j| match (i < 2, j < 2) {
                                 (true, true) => m.a[(i, j)],
                                 (true, false) => m.b[(i, j - 2)],
                                 (false, true) => m.b[(j, i - 2)],
                                 (false, false) => m.c[(i - 2, j - 2)],
-                            };
-                            k[(dofs[i], dofs[j])] += v;
-                        }
+                            })
+                        });
+                        scatter(&mut k, &cb, [&fw, &ft, &w, &t], &kl);
+                        [w, t]
                     }
                 }
                 Link::Joint { ks, kr, .. } => {
-                    for (kk, p, q, pow) in [(ks, a[0], b[0], 3), (kr, a[1], b[1], 1)] {
+                    let mut out = [fw.clone(), ft.clone()];
+                    for (c, (kk, pow)) in [(ks, 3), (kr, 1)].into_iter().enumerate() {
                         if kk == f64::INFINITY {
-                            continue;
+                            continue; // rigid: the aft station shares the fore one's DOF
                         }
+                        let fore = out[c].clone();
                         let kap = kk / lam.powi(pow);
-                        if kap > STIFF_SPRING {
-                            stiff_pairs.push((p, q));
-                            stiff_kappa.push(kap);
+                        let q = next;
+                        next += 1;
+                        out[c] = if kap > STIFF_SPRING {
+                            // u_aft = u_fore + d/√κ: the spring is κ·(d/√κ)² = d²
+                            let s = 1.0 / kap.sqrt();
+                            k[(q, q)] += 1.0;
+                            log_det_a -= 2.0 * s.ln();
+                            cb.sum(&[(1.0, &fore)], &[(q, s)])
                         } else {
-                            k[(p, p)] += kap;
-                            k[(q, q)] += kap;
-                            k[(p, q)] -= kap;
-                            k[(q, p)] -= kap;
-                        }
+                            let u = cb.sum(&[], &[(q, 1.0)]);
+                            scatter(&mut k, &cb, [&fore, &u], &[[kap, -kap], [-kap, kap]]);
+                            u
+                        };
                     }
+                    out
                 }
-            }
+            };
+            stations.push(aft);
         }
-        // congruence u_p = m + d/2, u_q = m − d/2 (m stored at p, d at q): columns then rows
-        for &(p, q) in &stiff_pairs {
-            for r in 0..n {
-                let (cp, cq) = (k[(r, p)], k[(r, q)]);
-                k[(r, p)] = cp + cq;
-                k[(r, q)] = 0.5 * (cp - cq);
+        debug_assert_eq!(next, n);
+        for (st, c) in self.stations.iter().zip(&stations) {
+            if st.mass != 0.0 || st.inertia != 0.0 {
+                let kl = [[-lam * st.mass, 0.0], [0.0, -lam * lam * lam * st.inertia]];
+                scatter(&mut k, &cb, [&c[0], &c[1]], &kl);
             }
-            for c in 0..n {
-                let (rp, rq) = (k[(p, c)], k[(q, c)]);
-                k[(p, c)] = rp + rq;
-                k[(q, c)] = 0.5 * (rp - rq);
-            }
-        }
-        for (&(_, q), &kap) in stiff_pairs.iter().zip(&stiff_kappa) {
-            k[(q, q)] += kap;
         }
         Ok(Assembled {
             k,
-            stiff_pairs,
+            combos: cb,
+            stations,
+            relative,
             j0,
             log_det_a,
             sign_a,
@@ -277,9 +375,10 @@ impl Vehicle {
         Ok(self.factor(lam)?.count)
     }
 
-    /// `mult` orthonormal null vectors of the dynamic stiffness at the root λ, as station vectors
-    /// (w, θ/λ): inverse iteration for a simple root (checked by its residual), the SVD otherwise.
-    pub(crate) fn null_vectors(&self, lam: f64, mult: usize) -> CoreResult<Vec<Vec<Vector2<f64>>>> {
+    /// `mult` orthonormal null vectors of the dynamic stiffness at the root λ (in the assembled
+    /// DOFs), returned as station vectors (w, θ/λ) with the short pieces' relative DOFs: inverse
+    /// iteration for a simple root (checked by its residual), the SVD otherwise.
+    pub(crate) fn null_vectors(&self, lam: f64, mult: usize) -> CoreResult<Vec<NullVector>> {
         let fail = CoreError::NoConvergence {
             what: "mode shape (null vector of the dynamic stiffness)",
         };
@@ -316,18 +415,103 @@ impl Vehicle {
                 found.push(v_t.row(r).transpose());
             }
         }
-        // undo the congruence and map DOFs back to stations
-        let (idx, _) = self.dof_map();
+        // station DOFs from their combinations, and the short pieces' relative DOFs
         Ok(found
             .into_iter()
-            .map(|mut y| {
-                for &(p, q) in asm.stiff_pairs.iter().rev() {
-                    let (m, d) = (y[p], y[q]);
-                    y[p] = m + 0.5 * d;
-                    y[q] = m - 0.5 * d;
-                }
-                idx.iter().map(|i| Vector2::new(y[i[0]], y[i[1]])).collect()
+            .map(|y| {
+                let dot = |c: &Combo| {
+                    asm.combos
+                        .get(c)
+                        .iter()
+                        .map(|&(i, a)| a * y[i])
+                        .sum::<f64>()
+                };
+                let u: Vec<Vector2<f64>> = asm
+                    .stations
+                    .iter()
+                    .map(|c| Vector2::new(dot(&c[0]), dot(&c[1])))
+                    .collect();
+                let relative = asm
+                    .relative
+                    .iter()
+                    .map(|r| r.map(|[(iw, sw), (it, st)]| Vector2::new(sw * y[iw], st * y[it])))
+                    .collect();
+                NullVector { u, relative }
             })
             .collect())
+    }
+}
+
+/// A null vector of the dynamic stiffness at a root: station DOFs (w, θ/λ), and on every piece
+/// short at λ its relative DOFs (δw, δθ/λ) of [`short_piece`] (carried exactly, not as a
+/// difference of station DOFs).
+#[derive(Debug, Clone)]
+pub(crate) struct NullVector {
+    pub(crate) u: Vec<Vector2<f64>>,
+    pub(crate) relative: Vec<Option<Vector2<f64>>>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vehicle::{Joint, PointMass, Segment};
+
+    /// Where the scaled basis is still well conditioned (ν = βℓ ≥ 0.3 on every piece), the
+    /// series forms of the short pieces (rigid-plus-relative DOFs where stiff, station DOFs
+    /// otherwise) give the same count and root function as the scaled basis.
+    #[test]
+    fn short_piece_forms_equal_the_station_form_where_both_are_accurate() {
+        let sg = |l: f64, ei: f64, m: f64| Segment {
+            length: l,
+            ei,
+            mass_per_length: m,
+        };
+        let v = Vehicle::new(
+            &[sg(0.1, 10.0, 100.0), sg(0.3, 1.0, 1.0), sg(0.6, 2.0, 1.0)],
+            &[
+                Joint {
+                    kr: 3000.0,
+                    ks: 30.0,
+                    cr: 0.0,
+                    cs: 0.0,
+                },
+                Joint {
+                    kr: f64::INFINITY,
+                    ks: 3e3,
+                    cr: 0.0,
+                    cs: 0.0,
+                },
+            ],
+            &[PointMass {
+                x: 0.6,
+                mass: 0.2,
+                inertia: 1e-3,
+            }],
+        )
+        .unwrap();
+        let mut relative = 0;
+        for lam in [2.5, 3.0, 3.5, 4.0, 4.4, 4.6, 4.9] {
+            relative += v
+                .assemble(lam)
+                .unwrap()
+                .relative
+                .iter()
+                .filter(|r| r.is_some())
+                .count();
+            let a = v.factor(lam).unwrap();
+            short_piece::DISABLE.with(|d| d.set(true));
+            let b = v.factor(lam).unwrap();
+            short_piece::DISABLE.with(|d| d.set(false));
+            assert_eq!(a.count, b.count, "count at {lam}");
+            assert_eq!(a.sign, b.sign, "sign at {lam}");
+            assert!(
+                (a.log_abs - b.log_abs).abs() < 1e-11,
+                "{a:?} vs {b:?} at {lam}"
+            );
+        }
+        assert!(
+            relative > 0,
+            "the rigid-plus-relative form was not exercised"
+        );
     }
 }

@@ -94,10 +94,12 @@ pub const MAX_POINT_MASSES: usize = 256;
 /// Largest ratio of any segment's length, EI or mass per length to the smallest one's.
 pub const MAX_PROPERTY_RATIO: f64 = 1e4;
 /// Shortest piece a point mass may cut, as a fraction of the vehicle length: point masses closer
-/// than this to each other or to a segment end are refused (or must sit exactly at the end). A
-/// piece of length ℓ next to one of length ℓ' costs about (ℓ'/ℓ)³·ε in the modes (the exact
-/// dynamic stiffness of a short piece is ∝ 1/ℓ³), so 1 % of L keeps them to ~1e-10.
-pub const MIN_PIECE: f64 = 1e-2;
+/// than this to each other or to a segment end are refused (or must sit exactly at the end; two
+/// at the same place are one mass). A short piece costs no digits — it is evaluated by power
+/// series in rigid-plus-relative DOFs ([`super::short_piece`]) — so the limit only keeps the
+/// description meaningful: at 1e-6·L a mass next to a joint moves every frequency by ~1e-6
+/// relative (measured: the change is linear in the distance down to it, to 1e-14).
+pub const MIN_PIECE: f64 = 1e-6;
 /// Joint spring range (non-dimensional k̄r = kr·L/EI_ref, k̄s = ks·L³/EI_ref), or ∞ (rigid).
 pub const JOINT_STIFFNESS_RANGE: (f64, f64) = (1e-6, 1e12);
 /// Largest non-dimensional dashpot c̄r, c̄s.
@@ -400,7 +402,7 @@ impl Vehicle {
                     w[1],
                     "x",
                     format!(
-                        "at least {:e} m from point_masses[{}] (x = {} m): two point masses at the same place are one",
+                        "at least {:e} m ({MIN_PIECE:e} of the vehicle length) from point_masses[{}] (x = {} m): two point masses at the same place are one",
                         MIN_PIECE * length,
                         w[0],
                         point_masses[w[0]].x
@@ -427,7 +429,7 @@ impl Vehicle {
                     i,
                     "x",
                     format!(
-                        "exactly at the segment end x = {} m or at least {:e} m from it",
+                        "exactly at the segment end x = {} m or at least {:e} m ({MIN_PIECE:e} of the vehicle length) from it",
                         nearest * length,
                         MIN_PIECE * length
                     ),

@@ -6,6 +6,7 @@
 //! |---|---|
 //! | SI description, validation, non-dimensional chain | [`layout`] |
 //! | exact dynamic stiffness, Wittrick–Williams count | [`dynamic_stiffness`] |
+//! | short pieces: power-series basis, rigid-plus-relative DOFs | [`short_piece`] |
 //! | roots and mass-normalised modes | [`modes`] |
 //! | Ritz matrices M, K0, G, F and the joint dashpots | [`ritz`] |
 //! | the SI modal model and the critical thrust | [`si`] |
@@ -14,6 +15,7 @@ pub mod dynamic_stiffness;
 pub mod layout;
 pub mod modes;
 pub mod ritz;
+pub mod short_piece;
 pub mod si;
 
 pub use layout::{FieldError, Joint, PointMass, Segment, Vehicle};

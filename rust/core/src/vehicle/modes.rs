@@ -9,18 +9,21 @@
 //! mode is normalised in the full mass ∫μφ² + Σ M̄·w² + J̄·θ² (point masses included); distinct
 //! exact modes are orthogonal in it, and to both rigid-body modes.
 
-use super::dynamic_stiffness::PieceStiffness;
+use super::dynamic_stiffness::{NullVector, PieceStiffness};
 use super::layout::{Link, Vehicle};
+use super::short_piece;
 use crate::error::{CoreError, CoreResult};
-use crate::modes::{basis, brent, check_count, segment_rule};
-use nalgebra::{Vector2, Vector4};
+use crate::modes::{brent, check_count, segment_rule};
+use nalgebra::Vector4;
 
 /// The elastic modes of one [`Vehicle`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct VehicleModes {
     /// roots λᵢ (ω̄ᵢ = λᵢ² at P0 = 0)
     pub lam: Vec<f64>,
-    /// per mode, per piece: scaled-basis coefficients `[a, b, c, d]`
+    /// per mode, per piece: scaled-basis coefficients `[a, b, c, d]`, or on a piece short at the
+    /// mode's root (ν = r·λ·ℓ < [`short_piece::NU_SHORT`]) its fore-end state
+    /// `[φ, φ′, φ″, φ‴]` in ξ = s/ℓ units (evaluated by the power series of [`short_piece`])
     pub coef: Vec<Vec<[f64; 4]>>,
     /// per mode, per station: `[w, θ]`
     pub stations: Vec<Vec<[f64; 2]>>,
@@ -54,10 +57,7 @@ impl VehicleModes {
     #[inline]
     pub fn piece_value(&self, i: usize, p: usize, s: f64, d: usize) -> f64 {
         let (_, len, r) = self.geometry[p];
-        let beta = r * self.lam[i];
-        let c = &self.coef[i][p];
-        let b = basis(beta, len, s, d.min(3));
-        (b[0] * c[0] + b[1] * c[1] + b[2] * c[2] + b[3] * c[3]) * beta.powi(d.min(3) as i32)
+        short_piece::value(r * self.lam[i], len, &self.coef[i][p], s, d)
     }
 
     /// (φ, φ′, φ″) on piece `p` at `s`, one evaluation of the basis.
@@ -66,6 +66,10 @@ impl VehicleModes {
         let (_, len, r) = self.geometry[p];
         let beta = r * self.lam[i];
         let c = &self.coef[i][p];
+        if short_piece::is_short(beta * len) {
+            let v = short_piece::values0123(beta * len, len, c, s);
+            return [v[0], v[1], v[2]];
+        }
         let (sn, cs) = (beta * s).sin_cos();
         let e0 = (-beta * s).exp();
         let e1 = (-beta * (len - s)).exp();
@@ -82,7 +86,7 @@ type Shape = (Vec<[f64; 4]>, Vec<[f64; 2]>);
 /// Roots closer than this (relative) are re-orthogonalised in the mass.
 const CLOSE: f64 = 1e-3;
 
-fn mult_ok(group: &[Vec<Vector2<f64>>]) -> bool {
+fn mult_ok(group: &[NullVector]) -> bool {
     !group.is_empty()
 }
 
@@ -102,17 +106,26 @@ impl Vehicle {
     /// failed isolation → [`CoreError::NoConvergence`].
     pub fn roots(&self, n: usize) -> CoreResult<Vec<f64>> {
         check_count(n)?;
-        let min_phase = self
-            .pieces
-            .iter()
-            .map(|p| p.r * p.len)
-            .fold(f64::INFINITY, f64::min);
-        let lo = FLOOR * min_phase.powf(-0.75).max(1.0);
+        // short pieces and stiff springs are carried in relative DOFs (see
+        // `super::dynamic_stiffness`), so the rigid-body eigenvalues and the count stay exact at
+        // any λ ≥ FLOOR, however short a piece
+        let lo = FLOOR;
         let f_lo = self.eval(lo)?;
         if f_lo.count != 0 {
             return Err(CoreError::NoConvergence {
                 what: "root isolation (an elastic root lies below the search floor)",
             });
+        }
+        // start from the highest decade above the floor still below the first root, so that the
+        // first bracket is not needlessly wide for Brent's method
+        let (mut lo, mut f_lo) = (lo, f_lo);
+        let top = 2.0 * std::f64::consts::PI / self.phase_length();
+        while lo * 10.0 < top {
+            let f = self.eval(lo * 10.0)?;
+            if f.count != 0 {
+                break;
+            }
+            (lo, f_lo) = (lo * 10.0, f);
         }
         let mut hi = (n as f64 + 2.0) * std::f64::consts::PI / self.phase_length();
         let mut f_hi = self.eval(hi)?;
@@ -222,10 +235,17 @@ impl Vehicle {
                         let (c, w) = self.shape_from_stations(lam[i], u)?;
                         let p =
                             self.mass_inner2(lam[i], (&c, &w), lam[k], (&coef[k], &stations[k]));
-                        for (s, us) in u.iter_mut().enumerate() {
+                        for (s, us) in u.u.iter_mut().enumerate() {
                             let wk: &[f64; 2] = &stations[k][s];
                             us[0] -= p * wk[0];
                             us[1] -= p * wk[1] / lam[i];
+                        }
+                        for (ip, rel) in u.relative.iter_mut().enumerate() {
+                            if let Some(rel) = rel {
+                                let rk = self.relative_dofs(lam[k], &coef[k][ip], ip);
+                                rel[0] -= p * rk[0];
+                                rel[1] -= p * rk[1] / lam[i];
+                            }
                         }
                     }
                 }
@@ -285,12 +305,47 @@ impl Vehicle {
         Ok(set)
     }
 
-    /// Piece coefficients and station (w, θ) of the mode with station vector `u` (w, θ/λ).
-    fn shape_from_stations(&self, lam: f64, u: &[Vector2<f64>]) -> CoreResult<Shape> {
+    /// Relative DOFs (δw, δθ) = (φ(ℓ) − φ(0) − ℓ·φ′(0), φ′(ℓ) − φ′(0)) on piece `ip` of a shape
+    /// at root λ with piece coefficients `c` (exact from the fore-end state on a short piece).
+    fn relative_dofs(&self, lam: f64, c: &[f64; 4], ip: usize) -> [f64; 2] {
+        let pc = &self.pieces[ip];
+        let (beta, len) = (pc.r * lam, pc.len);
+        let nu = beta * len;
+        if short_piece::is_short(nu) {
+            let r = short_piece::relative_from_state(nu, c);
+            [r[0], r[1] / len]
+        } else {
+            let v = |s: f64, d: usize| short_piece::value(beta, len, c, s, d);
+            [
+                v(len, 0) - v(0.0, 0) - len * v(0.0, 1),
+                v(len, 1) - v(0.0, 1),
+            ]
+        }
+    }
+
+    /// Piece coefficients and station (w, θ) of the mode with null vector `nv`: on a long piece
+    /// the basis coefficients A⁻¹·(end DOFs); on a short piece the fore-end state y = M·z from
+    /// its fore-end DOFs and exact relative DOFs ((SR.3) of [`short_piece`]).
+    fn shape_from_stations(&self, lam: f64, nv: &NullVector) -> CoreResult<Shape> {
+        let u = &nv.u;
         let mut coef = vec![[0.0; 4]; self.pieces.len()];
         for (s, link) in self.links.iter().enumerate() {
             if let Link::Piece(ip) = *link {
                 let pc = &self.pieces[ip];
+                let nu = pc.r * lam * pc.len;
+                if short_piece::is_short(nu) {
+                    // z in ξ units: (w_a, h·θ_a/λ, δw, h·δθ/λ), h = λℓ; the relative DOFs exact
+                    // where the piece is stiff (carried by the null vector), else from the stations
+                    let h = lam * pc.len;
+                    let rel = nv.relative[ip].unwrap_or_else(|| {
+                        let (a, b) = (u[s], u[s + 1]);
+                        nalgebra::Vector2::new(b[0] - a[0] - h * a[1], b[1] - a[1])
+                    });
+                    let z = [u[s][0], h * u[s][1], rel[0], h * rel[1]];
+                    let m = short_piece::state_from_relative(nu);
+                    coef[ip] = core::array::from_fn(|i| (0..4).map(|j| m[i][j] * z[j]).sum());
+                    continue;
+                }
                 let k: PieceStiffness =
                     super::dynamic_stiffness::piece_stiffness(pc.r * lam, pc.len, pc.e, pc.r)?;
                 // piece DOFs (w, θ/β) = (w, (θ/λ)/r)
@@ -325,10 +380,8 @@ impl Vehicle {
         for (ip, pc) in self.pieces.iter().enumerate() {
             let (ba, bb) = (pc.r * lam_a, pc.r * lam_b);
             for (s, w) in segment_rule(pc.len, ba.max(bb)) {
-                let sa = basis(ba, pc.len, s, 0);
-                let sb = basis(bb, pc.len, s, 0);
-                let fa: f64 = (0..4).map(|j| sa[j] * a.0[ip][j]).sum();
-                let fb: f64 = (0..4).map(|j| sb[j] * b.0[ip][j]).sum();
+                let fa = short_piece::value(ba, pc.len, &a.0[ip], s, 0);
+                let fb = short_piece::value(bb, pc.len, &b.0[ip], s, 0);
                 acc += w * pc.mu * fa * fb;
             }
         }
