@@ -194,7 +194,9 @@ def test_a_short_segment_with_rigid_joints_is_the_uniform_beam():
     discretisation error)."""
     rigid = J(kr=math.inf, ks=math.inf)
     one = flexlv.Vehicle([S(12.0, 2e10, 800.0)], [], [])
-    cut = flexlv.Vehicle([S(6.0, 2e10, 800.0), S(0.006, 2e10, 800.0), S(5.994, 2e10, 800.0)], [rigid, rigid], [])
+    cut = flexlv.Vehicle(
+        [S(6.0, 2e10, 800.0), S(0.006, 2e10, 800.0), S(5.994, 2e10, 800.0)], [rigid, rigid], []
+    )
     assert np.allclose(cut.natural_frequencies(8), one.natural_frequencies(8), rtol=1e-12, atol=0)
     a = cut.model(8).critical_force(n_monitor=4, rel_tol=1e-13).p0
     b = one.model(8).critical_force(n_monitor=4, rel_tol=1e-13).p0

@@ -111,7 +111,11 @@ def length_ratio_vehicles(draw):
     ns = draw(st.integers(3, 5))
     lengths = [10.0 * 10 ** (-3.0 * draw(unit)) for _ in range(ns)]
     segs = [
-        S(length=lg, ei=1e10 * 10 ** (3 * draw(unit) - 1.5), mass_per_length=500.0 * 10 ** (3 * draw(unit) - 1.5))
+        S(
+            length=lg,
+            ei=1e10 * 10 ** (3 * draw(unit) - 1.5),
+            mass_per_length=500.0 * 10 ** (3 * draw(unit) - 1.5),
+        )
         for lg in lengths
     ]
     length = sum(lengths)

@@ -441,11 +441,11 @@ proptest::proptest! {
         let r = VehicleRitz::new(&v, 8).unwrap();
         let lam = &r.modes.lam;
         let wmax = lam[7].powi(4);
-        for i in 0..8 {
+        for (i, li) in lam.iter().enumerate() {
             for j in 0..8 {
                 let e = if i == j { 1.0 } else { 0.0 };
                 proptest::prop_assert!((r.m[(i, j)] - e).abs() < 1e-10, "M[{},{}] = {}", i, j, r.m[(i, j)]);
-                let k = if i == j { lam[i].powi(4) } else { 0.0 };
+                let k = if i == j { li.powi(4) } else { 0.0 };
                 proptest::prop_assert!((r.k0[(i, j)] - k).abs() < 1e-10 * wmax, "K0[{},{}]", i, j);
             }
         }

@@ -7,22 +7,44 @@
 //! and −λ³·J̄ on θ/λ; a joint adds the springs κs = k̄s/λ³ and κr = k̄r/λ between its two
 //! stations.
 //!
-//! The assembled matrix is block tridiagonal (2×2 blocks, one per station). Block Gaussian
-//! elimination nose to tail gives pivots Dₛ; by Haynsworth's inertia additivity the number of
-//! negative eigenvalues is Σ neg(Dₛ), and the Wittrick–Williams count of the elastic natural
-//! frequencies below λ is
+//! **Scaled DOFs.** Each station's (w, θ/λ) is a combination of the assembled DOFs z, built nose
+//! to tail by the recurrence
+//!
+//! ```text
+//! long piece (ν ≥ 1) or short and soft (e/h³ ≤ STIFF):  u_b = own DOFs
+//! short stiff piece (ν < 1, e/h³ > STIFF), h = λℓ:      w_b = w_a + h·(θ_a/λ) + h^(3/2)·ẑw,
+//!                                                       θ_b/λ = θ_a/λ + h^(1/2)·ẑθ
+//! stiff spring (κ > STIFF):                             u_aft = u_fore + κ^(−1/2)·d
+//! soft spring:                                          u_aft = own DOF, κ·(u_fore − u_aft)²
+//! rigid sense:                                          u_aft = u_fore (shared)
+//! ```
+//!
+//! (a unit-triangular map z → stations, times the diagonal scales). A short stiff piece enters
+//! in its fore DOFs and scaled relative DOFs ẑ by the power series of [`super::short_piece`]:
+//! its rigid block is O(ν⁴) inertia computed directly, its relative block O(e) — so the piece's
+//! stiffness e/h³ never meets the O(1) entries of its neighbours in a subtraction, and no entry
+//! of the assembled matrix is larger than O(1)·max(e) however short the piece. A short soft
+//! piece (e/h³ ≤ STIFF) is taken back to station DOFs from the series (≤ STIFF·ε). Likewise a
+//! stiff spring is its difference DOF d scaled to a unit diagonal (the spring κ·(d/√κ)² = d²).
+//! The congruence keeps the inertia (the count) and multiplies det by Π scale², which the root
+//! function divides out, so it is the same function of λ whichever form a piece takes.
+//!
+//! The assembled matrix is factorised by Bunch–Kaufman LBLᵀ (dense, n = 2 per station); by
+//! Sylvester's law its number of negative eigenvalues is Σ neg(Dₛ) over the pivots, and the
+//! Wittrick–Williams count of the elastic natural frequencies below λ is
 //!
 //! ```text
 //! J(λ) = Σ_pieces J0(β·ℓ) + Σ_s neg(Dₛ) − 2        (the two rigid-body modes at λ = 0)
 //! ```
 //!
-//! with J0 the clamped–clamped count of a uniform member. Across a joint the Schur complement
-//! is formed as S·D⁻¹·P (P the pivot before the spring S is added, D = P + S) instead of
-//! S − S·D⁻¹·S, so a stiff (or rigid, S → ∞) spring costs no digits.
+//! with J0 the clamped–clamped count of a uniform member (0 on a short piece, ν < 4.73).
 //!
 //! The root function is det(K)·Π det(A_p): det(K) = Π det(Dₛ) has poles at the clamped
-//! frequencies of the pieces, which the factors det(A_p) cancel. It is returned as a sign and a
-//! logarithm, so that no vehicle overflows it.
+//! frequencies of the pieces, which the factors det(A_p) cancel (on a short piece det A_p =
+//! −4·e^(−ν)·(1 − cos ν·cosh ν) by its series). It is returned as a sign and a logarithm, so
+//! that no vehicle overflows it. Because the relative DOFs keep the two rigid-body eigenvalues
+//! exact at any λ (≈ −λ·M̄ against O(1) entries, not against O(1/ν³)), the count is trustworthy
+//! down to the search floor whatever the pieces' lengths.
 
 use super::layout::{Link, Vehicle};
 use super::short_piece;

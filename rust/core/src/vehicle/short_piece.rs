@@ -139,19 +139,10 @@ pub(crate) fn stiffness_xi(nu: f64) -> ([[f64; 4]; 4], [[f64; 4]; 4]) {
         [-n4 * tv, -n4 * uv, -n4 * vv, -sv],
         [n4 * uv, n4 * vv, sv, tv],
     ];
-    let mut k = [[0.0; 4]; 4];
-    for (i, hi) in h.iter().enumerate() {
-        for j in 0..4 {
-            k[i][j] = (0..4).map(|l| hi[l] * m[l][j]).sum();
-        }
-    }
-    for i in 0..4 {
-        for j in 0..i {
-            let s = 0.5 * (k[i][j] + k[j][i]);
-            k[i][j] = s;
-            k[j][i] = s;
-        }
-    }
+    let hm: [[f64; 4]; 4] =
+        core::array::from_fn(|i| core::array::from_fn(|j| (0..4).map(|l| h[i][l] * m[l][j]).sum()));
+    // symmetric in exact arithmetic: keep the mean of the two triangles
+    let k = core::array::from_fn(|i| core::array::from_fn(|j| 0.5 * (hm[i][j] + hm[j][i])));
     (k, m)
 }
 
