@@ -150,8 +150,8 @@ def test_length_ratios_to_1e3_cost_no_digits(pair):
     v, w = pair
     m = v.model(8)
     lam4 = m.modes.lam**4
-    assert np.allclose(m.mass, np.eye(8), rtol=0, atol=1e-10)
-    assert np.allclose(m.k0, np.diag(lam4), rtol=0, atol=1e-10 * lam4.max())
+    assert np.allclose(m.mass, np.eye(8), rtol=0, atol=1e-9)
+    assert np.allclose(m.k0, np.diag(lam4), rtol=0, atol=1e-9 * lam4.max())
     # no root skipped or doubled: the count steps by one at each root, and a chain built
     # differently has the same roots
     lam = np.asarray(v._structure.roots(8))

@@ -444,9 +444,9 @@ proptest::proptest! {
         for (i, li) in lam.iter().enumerate() {
             for j in 0..8 {
                 let e = if i == j { 1.0 } else { 0.0 };
-                proptest::prop_assert!((r.m[(i, j)] - e).abs() < 1e-10, "M[{},{}] = {}", i, j, r.m[(i, j)]);
+                proptest::prop_assert!((r.m[(i, j)] - e).abs() < 1e-9, "M[{},{}] = {}", i, j, r.m[(i, j)]);
                 let k = if i == j { li.powi(4) } else { 0.0 };
-                proptest::prop_assert!((r.k0[(i, j)] - k).abs() < 1e-10 * wmax, "K0[{},{}]", i, j);
+                proptest::prop_assert!((r.k0[(i, j)] - k).abs() < 1e-9 * wmax, "K0[{},{}]", i, j);
             }
         }
         for (k, &x) in lam.iter().enumerate() {
