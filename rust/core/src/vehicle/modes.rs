@@ -108,24 +108,30 @@ impl Vehicle {
         check_count(n)?;
         // short pieces and stiff springs are carried in relative DOFs (see
         // `super::dynamic_stiffness`), so the rigid-body eigenvalues and the count stay exact at
-        // any λ ≥ FLOOR, however short a piece
-        let lo = FLOOR;
-        let f_lo = self.eval(lo)?;
+        // any λ ≥ FLOOR, however short a piece. The isolation starts from the first of
+        // FLOOR·(min rℓ)^(−3/4) (a good bracket for pieces of ordinary length) and FLOOR·10ᵏ
+        // that lies below the first root, so that Brent's first bracket is not needlessly wide.
+        let min_phase = self
+            .pieces
+            .iter()
+            .map(|p| p.r * p.len)
+            .fold(f64::INFINITY, f64::min);
+        let guess = FLOOR * min_phase.powf(-0.75).max(1.0);
+        let (mut lo, mut f_lo) = (guess, self.eval(guess)?);
         if f_lo.count != 0 {
-            return Err(CoreError::NoConvergence {
-                what: "root isolation (an elastic root lies below the search floor)",
-            });
-        }
-        // start from the highest decade above the floor still below the first root, so that the
-        // first bracket is not needlessly wide for Brent's method
-        let (mut lo, mut f_lo) = (lo, f_lo);
-        let top = 2.0 * std::f64::consts::PI / self.phase_length();
-        while lo * 10.0 < top {
-            let f = self.eval(lo * 10.0)?;
-            if f.count != 0 {
-                break;
+            (lo, f_lo) = (FLOOR, self.eval(FLOOR)?);
+            if f_lo.count != 0 {
+                return Err(CoreError::NoConvergence {
+                    what: "root isolation (an elastic root lies below the search floor)",
+                });
             }
-            (lo, f_lo) = (lo * 10.0, f);
+            while lo * 10.0 < guess {
+                let f = self.eval(lo * 10.0)?;
+                if f.count != 0 {
+                    break;
+                }
+                (lo, f_lo) = (lo * 10.0, f);
+            }
         }
         let mut hi = (n as f64 + 2.0) * std::f64::consts::PI / self.phase_length();
         let mut f_hi = self.eval(hi)?;
