@@ -26,6 +26,7 @@ EXPORTED = [
     ("DEFAULT_P0_MAX", "default search limit of the critical force, P0·L²/EI (beyond: kind `none`)"),
     ("P0_LIMIT", "largest thrust and `p0_max` accepted, P0·L²/EI"),
     ("MAX_DAMPING", "largest modal damping ratio"),
+    ("VEHICLE_MIN_PIECE", "shortest piece a point mass may cut on a vehicle, as a fraction of its length"),
 ]
 
 
@@ -79,8 +80,8 @@ def _cases():
         ),
         (
             "MIN_PIECE",
-            "`PointMass(x=4.05, ...)`, 5 cm from the joint at 4 m",
-            lambda: _vehicle(point_masses=[P(x=4.05, mass=10.0)]),
+            "`PointMass(x=4.00001, ...)`, 10 µm from the joint at 4 m",
+            lambda: _vehicle(point_masses=[P(x=4.00001, mass=10.0)]),
         ),
         (
             "MAX_POINT_MASS",

@@ -6,6 +6,7 @@
 //! |---|---|
 //! | SI description, validation, non-dimensional chain | [`layout`] |
 //! | exact dynamic stiffness, Wittrick–Williams count | [`dynamic_stiffness`] |
+//! | short pieces: power-series basis, rigid-plus-relative DOFs | [`short_piece`] |
 //! | natural frequencies (roots by count and Brent) | [`roots`] |
 //! | mass-normalised modes | [`modes`] |
 //! | Gauss–Legendre quadrature over a piece, the basis by angle addition | `quadrature` |
@@ -18,6 +19,7 @@ pub mod modes;
 pub(crate) mod quadrature;
 pub mod ritz;
 pub mod roots;
+pub mod short_piece;
 pub mod si;
 
 pub use layout::{FieldError, Joint, PointMass, Segment, Vehicle};

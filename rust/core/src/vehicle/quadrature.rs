@@ -13,6 +13,7 @@
 //! instead of 16·P of each. With β ≤ β_max, |βu| ≤ π/2 and the factors e^(±βu) stay in
 //! [0.2, 4.9]: each tabulated value is within a few ulps of the direct one.
 
+use super::short_piece;
 use crate::modes::gauss_legendre;
 use std::f64::consts::PI;
 
@@ -80,6 +81,39 @@ impl PieceRule {
     }
 }
 
+impl PieceRule {
+    /// (φ, φ′, φ″) (s-derivatives) of one mode at every node, in the order of [`Self::nodes`],
+    /// into `out` (cleared first); `table` is scratch. `coef` is the piece's entry of
+    /// [`super::modes::VehicleModes::coef`]: on a piece short at this wavenumber
+    /// ([`super::short_piece::is_short`]) the fore-end state, evaluated by its power series;
+    /// otherwise the scaled-basis coefficients, evaluated by angle addition ([`Self::basis`]).
+    pub(crate) fn values012(
+        &self,
+        beta: f64,
+        coef: &[f64; 4],
+        table: &mut Vec<[f64; 4]>,
+        out: &mut Vec<[f64; 3]>,
+    ) {
+        out.clear();
+        let nu = beta * self.len;
+        if short_piece::is_short(nu) {
+            out.extend(self.nodes().map(|(s, _)| {
+                let v = short_piece::values0123(nu, self.len, coef, s);
+                [v[0], v[1], v[2]]
+            }));
+            return;
+        }
+        let c = coef;
+        self.basis(beta, table);
+        out.extend(table.iter().map(|b| {
+            let v0 = c[0] * b[0] + c[1] * b[1] + c[2] * b[2] + c[3] * b[3];
+            let v1 = c[0] * b[1] - c[1] * b[0] - c[2] * b[2] + c[3] * b[3];
+            let v2 = -c[0] * b[0] - c[1] * b[1] + c[2] * b[2] + c[3] * b[3];
+            [v0, v1 * beta, v2 * beta * beta]
+        }));
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -99,6 +133,38 @@ mod tests {
                 let d = basis(beta, len, sd, 0);
                 for k in 0..4 {
                     assert!((b[k] - d[k]).abs() <= 1e-14, "{k}: {} vs {}", b[k], d[k]);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn mode_values_follow_the_coefficients_meaning_on_short_and_ordinary_pieces() {
+        use super::super::short_piece::{is_short, value};
+        let c = [0.3, -1.2, 0.7, 0.05];
+        // ν = βℓ: 0.02 and 0.9 short (fore-end state), 3.0 and 40 ordinary (scaled basis)
+        for &(len, beta) in &[(0.001, 20.0), (0.3, 3.0), (0.5, 6.0), (0.8, 50.0)] {
+            let rule = PieceRule::new(len, beta);
+            let (mut table, mut out) = (Vec::new(), Vec::new());
+            rule.values012(beta, &c, &mut table, &mut out);
+            assert_eq!(out.len(), rule.len());
+            for ((s, _), v) in rule.nodes().zip(&out) {
+                for d in 0..3 {
+                    let direct = value(beta, len, &c, s, d);
+                    // round-off of either evaluation: ε·Σ|c| in units of the d-th derivative's
+                    // scale (β on an ordinary piece, 1/ℓ on a short one)
+                    let unit = if is_short(beta * len) {
+                        1.0 / len
+                    } else {
+                        beta
+                    };
+                    let scale = c.iter().map(|x| x.abs()).sum::<f64>() * unit.powi(d as i32);
+                    assert!(
+                        (v[d] - direct).abs() <= 64.0 * f64::EPSILON * scale,
+                        "short = {}, d = {d}: {} vs {direct}",
+                        is_short(beta * len),
+                        v[d]
+                    );
                 }
             }
         }

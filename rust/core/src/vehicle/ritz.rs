@@ -63,16 +63,7 @@ impl VehicleRitz {
             let rule = PieceRule::new(pc.len, lam_max * pc.r);
             // (φ, φ′, φ″) of every mode at every node
             for (i, vals) in values.iter_mut().enumerate() {
-                let beta = pc.r * modes.lam[i];
-                let c = &modes.coef[i][ip];
-                rule.basis(beta, &mut table);
-                vals.clear();
-                vals.extend(table.iter().map(|b| {
-                    let v0 = c[0] * b[0] + c[1] * b[1] + c[2] * b[2] + c[3] * b[3];
-                    let v1 = c[0] * b[1] - c[1] * b[0] - c[2] * b[2] + c[3] * b[3];
-                    let v2 = -c[0] * b[0] - c[1] * b[1] + c[2] * b[2] + c[3] * b[3];
-                    [v0, v1 * beta, v2 * beta * beta]
-                }));
+                rule.values012(pc.r * modes.lam[i], &modes.coef[i][ip], &mut table, vals);
             }
             for (q, (s, w)) in rule.nodes().enumerate() {
                 for (vi, vals) in v.iter_mut().zip(&values) {

@@ -76,12 +76,27 @@ impl Vehicle {
             .iter()
             .map(|p| p.r * p.len)
             .fold(f64::INFINITY, f64::min);
-        let lo = FLOOR * min_phase.powf(-0.75).max(1.0);
-        let first = self.probe(lo)?;
+        // short pieces and stiff springs are carried in relative DOFs (see
+        // `super::dynamic_stiffness`), so the rigid-body eigenvalues and the count stay exact at
+        // any λ ≥ FLOOR, however short a piece. The grid starts from the first of
+        // FLOOR·(min rℓ)^(−3/4) (a good start for pieces of ordinary length) and FLOOR·10ᵏ that
+        // lies below the first root.
+        let guess = FLOOR * min_phase.powf(-0.75).max(1.0);
+        let mut first = self.probe(guess)?;
         if first.count != 0 {
-            return Err(CoreError::NoConvergence {
-                what: "root isolation (an elastic root lies below the search floor)",
-            });
+            first = self.probe(FLOOR)?;
+            if first.count != 0 {
+                return Err(CoreError::NoConvergence {
+                    what: "root isolation (an elastic root lies below the search floor)",
+                });
+            }
+            while first.lam * 10.0 < guess {
+                let p = self.probe(first.lam * 10.0)?;
+                if p.count != 0 {
+                    break;
+                }
+                first = p;
+            }
         }
         // 1. the grid, counts made monotone (a glitch of round-off never un-counts a root)
         let step = PI / self.phase_length();
