@@ -149,7 +149,7 @@ mod tests {
             rule.values012(beta, &c, &mut table, &mut out);
             assert_eq!(out.len(), rule.len());
             for ((s, _), v) in rule.nodes().zip(&out) {
-                for d in 0..3 {
+                for (d, &vd) in v.iter().enumerate() {
                     let direct = value(beta, len, &c, s, d);
                     // round-off of either evaluation: ε·Σ|c| in units of the d-th derivative's
                     // scale (β on an ordinary piece, 1/ℓ on a short one)
@@ -160,10 +160,9 @@ mod tests {
                     };
                     let scale = c.iter().map(|x| x.abs()).sum::<f64>() * unit.powi(d as i32);
                     assert!(
-                        (v[d] - direct).abs() <= 64.0 * f64::EPSILON * scale,
-                        "short = {}, d = {d}: {} vs {direct}",
+                        (vd - direct).abs() <= 64.0 * f64::EPSILON * scale,
+                        "short = {}, d = {d}: {vd} vs {direct}",
                         is_short(beta * len),
-                        v[d]
                     );
                 }
             }
