@@ -115,14 +115,13 @@ def main():
     sec_ivp, (q_ivp, nfev) = timed(lambda: scipy_ivp(k, b, lambda s: force(s * tau) / fs, tb / tau), 1)
     # reference: RK4 at dt/4 on the baseline span
     tr = np.arange(4 * nb + 1) * (dt / 4)
-    q_ref, _, _, _ = _core.integrate_modal(
+    q_ref = _core.integrate_modal(
         "rk4", k, b, h / 4, force(tr) / fs, midpoints=force(tr[:-1] + dt / 8) / fs, with_velocity=False
-    )
-    q_ref = q_ref[::4]
-    q_nm, _, _, _ = _core.integrate_modal("newmark", k, b, h, f_bar[: nb + 1], with_velocity=False)
-    q_rk, _, _, _ = _core.integrate_modal(
+    ).q[::4]
+    q_nm = _core.integrate_modal("newmark", k, b, h, f_bar[: nb + 1], with_velocity=False).q
+    q_rk = _core.integrate_modal(
         "rk4", k, b, h, f_bar[: nb + 1], midpoints=force(tb[:-1] + dt / 2) / fs, with_velocity=False
-    )
+    ).q
     scale = np.abs(q_ref).max()
 
     def err(q):

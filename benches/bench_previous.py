@@ -1,6 +1,6 @@
 """Side by side with the previous version: the jointed-beam critical force and the paper's map grid.
 
-Opt-in (not part of ``make test`` or ``make bench``)::
+Part of ``make bench`` (not of ``make test``); on its own::
 
     .venv/bin/python benches/bench_previous.py [--rev REV] [--repeat 7] [--calls 400]
 
