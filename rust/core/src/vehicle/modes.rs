@@ -243,8 +243,14 @@ impl Vehicle {
             let (ba, bb) = (pc.r * lam_a, pc.r * lam_b);
             let rule = PieceRule::new(pc.len, ba.max(bb));
             rule.values012(ba, &a.0[ip], &mut table, &mut va);
-            rule.values012(bb, &b.0[ip], &mut table, &mut vb);
-            for (((_, w), fa), fb) in rule.nodes().zip(&va).zip(&vb) {
+            // the norm of one shape (a = b) evaluates it once
+            let vb = if ba == bb && a.0[ip] == b.0[ip] {
+                &va
+            } else {
+                rule.values012(bb, &b.0[ip], &mut table, &mut vb);
+                &vb
+            };
+            for (((_, w), fa), fb) in rule.nodes().zip(&va).zip(vb) {
                 let (fa, fb) = (fa[0], fb[0]);
                 acc += w * pc.mu * fa * fb;
             }
