@@ -543,6 +543,7 @@ class VehicleLoopDefaults:
     estimator_highpass_hz: float
 
 def loop_vehicle_defaults(first_mode_hz: float) -> VehicleLoopDefaults: ...
+def loop_default_forgetting(band_low_hz: float, fs_hz: float) -> float: ...
 
 class Airframe:
     """A continuous single-input airframe: ``ẋ = A x + B δ``, sensed attitude and rate rows."""

@@ -4,10 +4,10 @@
 //! [`PyMarginTable`]. The defaults live in the core (`_core.loop_defaults()`).
 
 use flexlv_core::closed_loop::{
-    analyse, frequency_response, margins_batch, margins_sweep, margins_sweep_given, notch_target,
-    open_loop, sample_count, simulate, vehicle_defaults, AdaptiveNotchConfig, Airframe,
-    ElasticModel, Layout, LoopConfig, MarginCriteria, NotchCentre, NotchMode, SweepPoint,
-    VehicleSource, DEFAULT_CRITERIA, DEFAULT_LOOP, MAX_BATCH, MAX_SAMPLES,
+    analyse, default_forgetting, frequency_response, margins_batch, margins_sweep,
+    margins_sweep_given, notch_target, open_loop, sample_count, simulate, vehicle_defaults,
+    AdaptiveNotchConfig, Airframe, ElasticModel, Layout, LoopConfig, MarginCriteria, NotchCentre,
+    NotchMode, SweepPoint, VehicleSource, DEFAULT_CRITERIA, DEFAULT_LOOP, MAX_BATCH, MAX_SAMPLES,
 };
 use flexlv_core::pitch::{
     Actuator, ActuatorDynamics, Biquad, Controller, FlightCondition, RigidPitch,
@@ -336,6 +336,13 @@ fn loop_vehicle_defaults(first_mode_hz: f64) -> PyCoreResult<PyVehicleLoopDefaul
         estimator_band_high: v.estimator_band_high,
         estimator_highpass_hz: v.estimator_highpass_hz,
     })
+}
+
+/// The default forgetting factor of the adaptive notch for an estimator band from
+/// `band_low_hz` at the control rate `fs_hz` (Eq. 6.25).
+#[pyfunction]
+fn loop_default_forgetting(band_low_hz: f64, fs_hz: f64) -> f64 {
+    default_forgetting(band_low_hz, fs_hz)
 }
 
 /// The criteria margins are judged by (defaults: `DEFAULT_CRITERIA` of the core).
@@ -1034,6 +1041,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyAirframe>()?;
     m.add_class::<PyVehicleLoopDefaults>()?;
     m.add_function(wrap_pyfunction!(loop_vehicle_defaults, m)?)?;
+    m.add_function(wrap_pyfunction!(loop_default_forgetting, m)?)?;
     m.add_function(wrap_pyfunction!(loop_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(loop_sample_count, m)?)?;
     m.add_function(wrap_pyfunction!(loop_simulate, m)?)?;

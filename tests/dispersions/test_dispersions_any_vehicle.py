@@ -48,7 +48,7 @@ def test_a_three_segment_vehicle_with_paths_and_loop_parameters(loop3):
     joints[1] = flexlv.Joint(kr=5e9 * f["joints[1].kr"], ks=4e10)
     pms = [flexlv.PointMass(x=2.0, mass=500.0 * f["point_masses[0].mass"], inertia=50.0)]
     v = flexlv.Vehicle(segs, joints, pms, x_imu=loop3.x_imu, x_force=loop3.x_force)
-    by_hand = flexlv.PitchLoop(
+    by_hand = flexlv.PitchLoop.from_settings(
         v,
         n_modes=4,
         rigid=loop3.rigid,

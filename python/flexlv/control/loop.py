@@ -310,7 +310,15 @@ class PitchLoop:
         n = filters.notch
         self.filters = FilterChain(
             rolloff=filters.rolloff,
-            notch=Notch(n.bandwidth, n.f0, n.forgetting, n.start_factor, est),
+            notch=Notch(
+                n.bandwidth,
+                n.f0,
+                _core.loop_default_forgetting(est.band_low, self.fs)
+                if n.forgetting is FROM_VEHICLE
+                else n.forgetting,
+                n.start_factor,
+                est,
+            ),
         )
         # ranges: the core validates the whole configuration once, naming the parameter
         self._config(None, None)
@@ -448,7 +456,7 @@ class PitchLoop:
         notch = Notch(
             bandwidth=get("notch_bandwidth", d["notch_bandwidth"]),
             f0=get("notch_f0", FROM_VEHICLE),
-            forgetting=get("forgetting", d["forgetting"]),
+            forgetting=get("forgetting", FROM_VEHICLE),
         )
         return cls(
             vehicle,

@@ -364,7 +364,7 @@ class Notch:
 
     bandwidth: float = _D.notch_bandwidth
     f0: float | FromVehicle = FROM_VEHICLE
-    forgetting: float = _D.forgetting
+    forgetting: float | FromVehicle = FROM_VEHICLE
     start_factor: float = _D.notch_start_factor
     estimator: Estimator = field(default_factory=Estimator)
 
@@ -388,7 +388,7 @@ class Notch:
         _set(
             self,
             "forgetting",
-            real(
+            _real_or_vehicle(
                 "forgetting",
                 self.forgetting,
                 lo=0.0,

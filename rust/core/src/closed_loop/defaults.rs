@@ -111,6 +111,10 @@ pub struct VehicleDefaults {
     pub estimator_band_high: f64,
     /// high-pass corner of the estimator's input [Hz]: the band's lower edge
     pub estimator_highpass_hz: f64,
+    /// FRLS forgetting factor of the adaptive notch: `max(λ₀, 1 − f_low/fs)` with f_low the
+    /// estimator band's lower edge, so that the memory 1/(1 − λ) spans a period of every
+    /// frequency the estimator may track (Eq. 6.4.1)
+    pub forgetting: f64,
 }
 
 /// Ratio of the control rate to the first bending frequency below which the rate is raised.
@@ -136,7 +140,17 @@ pub fn vehicle_defaults(first_mode_hz: f64) -> crate::error::CoreResult<VehicleD
         estimator_band_low: low,
         estimator_band_high: d.estimator_band_high.min(0.45 * fs).min(10.0 * f1),
         estimator_highpass_hz: low,
+        forgetting: default_forgetting(low, fs),
     })
+}
+
+/// The default FRLS forgetting factor for an estimator band whose lower edge is `band_low_hz`
+/// at the control rate `fs_hz` (docs/theory.md Eq. 6.25): `max(λ₀, 1 − f_lo/fs)`, the memory
+/// spanning a period of the lowest frequency the estimator may track (Eq. 6.4.1).
+pub fn default_forgetting(band_low_hz: f64, fs_hz: f64) -> f64 {
+    DEFAULT_LOOP
+        .forgetting
+        .max(crate::notch::min_forgetting(band_low_hz, fs_hz))
 }
 
 #[cfg(test)]
@@ -152,6 +166,7 @@ mod tests {
         assert_eq!(v.estimator_band_low, DEFAULT_LOOP.estimator_band_low);
         assert_eq!(v.estimator_band_high, DEFAULT_LOOP.estimator_band_high);
         assert_eq!(v.estimator_highpass_hz, DEFAULT_LOOP.estimator_highpass_hz);
+        assert_eq!(v.forgetting, DEFAULT_LOOP.forgetting);
     }
 
     #[test]
@@ -161,6 +176,8 @@ mod tests {
         assert!((v.bandwidth - 2.0 * core::f64::consts::PI * 0.105).abs() < 1e-12);
         assert!((v.estimator_band_low - 0.35).abs() < 1e-12);
         assert!((v.estimator_band_high - 10.5).abs() < 1e-12);
+        // the memory spans a period of the band's lower edge: 1 − 0.35/1000
+        assert!((v.forgetting - (1.0 - 0.35 / 1000.0)).abs() < 1e-15);
         // a small stiff vehicle raises the rate
         assert_eq!(vehicle_defaults(300.0).unwrap().fs, 3000.0);
         assert!(vehicle_defaults(f64::NAN).is_err());

@@ -34,8 +34,8 @@ mod sweep;
 pub use crate::notch::AdaptiveNotchConfig;
 pub use config::{LoopConfig, NotchMode};
 pub use defaults::{
-    vehicle_defaults, LoopDefaults, VehicleDefaults, DEFAULT_LOOP, FS_PER_FIRST_MODE, MAX_BATCH,
-    MAX_SAMPLES,
+    default_forgetting, vehicle_defaults, LoopDefaults, VehicleDefaults, DEFAULT_LOOP,
+    FS_PER_FIRST_MODE, MAX_BATCH, MAX_SAMPLES,
 };
 pub use elastic::ElasticModel;
 pub use linear::{analyse, LinearAnalysis};
