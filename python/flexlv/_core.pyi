@@ -726,7 +726,7 @@ def loop_margins(
 ) -> MarginTable: ...
 def loop_margins_sweep(
     config: LoopConfig,
-    ritz: VehicleRitz,
+    ritz: RitzModel,
     damping: list[float],
     x_imu: float,
     x_force: float,

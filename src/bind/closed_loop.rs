@@ -841,6 +841,14 @@ fn loop_margins_given<'py>(
     sweep_result(py, pts)
 }
 
+/// `(A, B, C, actuator states)` of a continuous plant as numpy arrays.
+type StateSpaceArrays<'py> = (
+    Bound<'py, PyArray2<f64>>,
+    Bound<'py, PyArray2<f64>>,
+    Bound<'py, PyArray2<f64>>,
+    usize,
+);
+
 /// The continuous plant of `config` around `airframe` (actuator in front, docs/theory.md
 /// Eq. 6.20–6.21): `(A n×n, B n×1, C 2×n)` from the actuator command to the sensed attitude and
 /// rate, and the number of actuator states at the start of the state.
@@ -849,12 +857,7 @@ fn loop_continuous_plant<'py>(
     py: Python<'py>,
     config: &PyLoopConfig,
     airframe: &PyAirframe,
-) -> PyResult<(
-    Bound<'py, PyArray2<f64>>,
-    Bound<'py, PyArray2<f64>>,
-    Bound<'py, PyArray2<f64>>,
-    usize,
-)> {
+) -> PyResult<StateSpaceArrays<'py>> {
     let p = flexlv_core::closed_loop::plant::ContinuousPlant::new(
         &config.core.actuator,
         &airframe.core,

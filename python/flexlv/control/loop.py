@@ -313,7 +313,7 @@ class PitchLoop:
             notch=Notch(
                 n.bandwidth,
                 n.f0,
-                _core.loop_default_forgetting(est.band_low, self.fs)
+                _core.loop_default_forgetting(float(est.band_low), self.fs)  # type: ignore[arg-type]
                 if n.forgetting is FROM_VEHICLE
                 else n.forgetting,
                 n.start_factor,
@@ -375,7 +375,7 @@ class PitchLoop:
 
     @property
     def forgetting(self) -> float:
-        return self.filters.notch.forgetting
+        return float(self.filters.notch.forgetting)  # type: ignore[arg-type]
 
     @property
     def force_per_rad(self) -> float:

@@ -166,7 +166,9 @@ def _build_loop(spec: dict, targets: dict, factors: dict):
             else:
                 ls[key] *= f
     vehicle = vehicle_from_json(vs)
-    return PitchLoop.from_settings(vehicle, rigid=RigidPitch(**rs), x_imu=vs["x_imu"], x_force=vs["x_force"], **ls)
+    return PitchLoop.from_settings(
+        vehicle, rigid=RigidPitch(**rs), x_imu=vs["x_imu"], x_force=vs["x_force"], **ls
+    )
 
 
 def _worst(z: np.ndarray, fs: float) -> tuple[bool, float, float]:

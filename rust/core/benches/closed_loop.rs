@@ -2,7 +2,7 @@
 //! notch, linear actuator), one second of simulated flight at 1 kHz, and the linear analysis.
 use criterion::{criterion_group, criterion_main, Criterion};
 use flexlv_core::closed_loop::{
-    analyse, AdaptiveNotchConfig, ClosedLoop, ElasticModel, LoopConfig, NotchMode,
+    analyse, AdaptiveNotchConfig, Airframe, ClosedLoop, ElasticModel, LoopConfig, NotchMode,
 };
 use flexlv_core::pitch::{Actuator, Biquad, Controller, RigidPitch};
 use flexlv_core::vehicle::{Joint, Segment, Vehicle, VehicleRitz};
@@ -54,20 +54,21 @@ fn setup() -> (LoopConfig, ElasticModel) {
 
 fn bench(c: &mut Criterion) {
     let (cfg, el) = setup();
-    let mut lp = ClosedLoop::new(cfg, Some(&el)).unwrap();
+    let af = Airframe::paper(&cfg.rigid, cfg.force_per_rad, Some(&el)).unwrap();
+    let mut lp = ClosedLoop::new(cfg, &af).unwrap();
     c.bench_function("loop step (8 modes, adaptive notch)", |b| {
         b.iter(|| black_box(lp.step(black_box(0.0035))))
     });
     c.bench_function("loop 1 s at 1 kHz (8 modes, adaptive)", |b| {
         b.iter(|| {
-            let mut lp = ClosedLoop::new(cfg, Some(&el)).unwrap();
+            let mut lp = ClosedLoop::new(cfg, &af).unwrap();
             for _ in 0..1000 {
                 black_box(lp.step(0.0035));
             }
         })
     });
     c.bench_function("linear analysis (8 modes, notch)", |b| {
-        b.iter(|| black_box(analyse(&cfg, Some(&el), Some(44.0)).unwrap()))
+        b.iter(|| black_box(analyse(&cfg, &af, Some(44.0)).unwrap()))
     });
 }
 

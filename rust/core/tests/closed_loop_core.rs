@@ -355,7 +355,7 @@ fn structured_transfer_equals_the_state_space() {
         // scale of the error is the loop without the notch, not the attenuated loop.
         let mut cfg_off = cfg;
         cfg_off.notch = NotchMode::Off;
-        let mut unnotched = open_loop(&cfg_off, Some(&el), None).unwrap().response();
+        let mut unnotched = open_loop(&cfg_off, &a, None).unwrap().response();
         for f in [7.0, 37.5, 36.0, 120.0, 333.0, 499.0] {
             let (a, b) = (lt.at(f), ss.at(f));
             let scale = b.norm().max(unnotched.at(f).norm());

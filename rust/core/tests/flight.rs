@@ -3,13 +3,13 @@
 //! short period of the existing Eq. 18 model, the existing loop's plant as the paper's preset,
 //! the nulling blend, and the named input errors.
 
-use flexlv_core::closed_loop::plant::ContinuousPlant;
+use flexlv_core::closed_loop::plant::{Airframe, ContinuousPlant};
 use flexlv_core::flight::{
     flight_plant, nulling_weights, Actuator, Aerodynamics, Control, Engine, FlightError,
     FlightSetup, RigidBody, Sensor, SensorKind, SloshMode,
 };
 use flexlv_core::nalgebra::{Complex, DMatrix, DVector};
-use flexlv_core::pitch::{FlightCondition, RigidPitch};
+use flexlv_core::pitch::{Actuator as PitchActuator, FlightCondition, RigidPitch};
 use flexlv_core::vehicle::{Joint, Segment, Vehicle, VehicleRitz};
 
 fn uniform(length: f64, mass: f64) -> Vehicle {
@@ -254,7 +254,10 @@ fn the_papers_preset_is_the_existing_loop_plant() {
         let b1 = k * (20.0 - rb.x_cg) / rb.inertia;
         let rigid = RigidPitch::new([0.0, 0.0, 0.0, 0.0, 1.0, 0.0], [b1, 0.0]).unwrap();
         let el = v.elastic_model(&ritz, thrust, &zeta, x_imu, 20.0).unwrap();
-        let old = ContinuousPlant::new(&rigid, tau, k, Some(&el));
+        let old = ContinuousPlant::new(
+            &PitchActuator::new(tau, f64::INFINITY, f64::INFINITY).unwrap(),
+            &Airframe::paper(&rigid, k, Some(&el)).unwrap(),
+        );
         for w in [0.3, 3.0, 30.0, 300.0, 411.0, 1500.0, 6000.0] {
             let new = p.transfer(jw(w)).unwrap();
             let ref_ = existing_transfer(&old, jw(w));
