@@ -25,7 +25,7 @@ def control(v: flexlv.Vehicle, out: Path) -> dict:
     gains = np.round(np.linspace(0.0, 1.2, 25), 4)
     sensors = np.array([0.5, 0.8, 0.9, 1.0]) * v.length
     cmap = flexlv.direction_control_map(v, gains, sensors)
-    ax = cmap.plot()
+    ax = cmap.plot(style="lines")
     ax.figure.tight_layout()
     ax.figure.savefig(out / "control_gain_sensor.png", dpi=120)
     plt.close(ax.figure)

@@ -57,7 +57,6 @@ _LAZY: dict[str, str] = {
     "ElasticModel": "flexlv.dynamics",
     # thrust beyond the constant follower
     "DirectionControl": "flexlv.dynamics",
-    "ControlledThrustMap": "flexlv.dynamics",
     "critical_thrust_controlled": "flexlv.dynamics",
     "direction_control_map": "flexlv.dynamics",
     "FloquetResult": "flexlv.dynamics",
@@ -153,7 +152,6 @@ __all__ = [
     "ElasticModel",
     # thrust beyond the constant follower
     "DirectionControl",
-    "ControlledThrustMap",
     "critical_thrust_controlled",
     "direction_control_map",
     "FloquetResult",
@@ -270,7 +268,6 @@ if TYPE_CHECKING:  # the names as static type checkers and IDEs see them
     )
     from flexlv.dispersions import dispersions, stable_probability
     from flexlv.dynamics import (
-        ControlledThrustMap,
         DampingParadox,
         DirectionControl,
         ElasticModel,

@@ -73,9 +73,9 @@ def test_control_turns_flutter_into_divergence_on_the_paper_vehicle():
             one = flexlv.critical_thrust_controlled(PAPER, flexlv.DirectionControl(gains[i], x))
             assert (cmap.thrust[i, j], cmap.kind[i, j]) == (one.thrust, one.kind)
     ds = cmap.to_xarray()
-    assert ds.thrust.dims == ("gain", "sensor_x")
-    assert ds.sensor_x.attrs["units"] == "m"
-    np.testing.assert_array_equal(ds.gain.values, gains)
+    assert ds.thrust.dims == ("control_gain", "control_sensor_x")
+    assert ds.control_sensor_x.attrs["units"] == "m"
+    np.testing.assert_array_equal(ds.control_gain.values, gains)
 
 
 def test_bad_arguments_name_the_parameter():

@@ -2,7 +2,6 @@
 destabilisation paradox, the direction-controlled thrust and the pulsating thrust."""
 
 from flexlv.dynamics.direction_control import (
-    ControlledThrustMap,
     DirectionControl,
     critical_thrust_controlled,
     direction_control_map,
@@ -23,7 +22,6 @@ from flexlv.dynamics.response import TimeResponse
 from flexlv.dynamics.vehicle import Joint, PointMass, Segment, Vehicle
 
 __all__ = [
-    "ControlledThrustMap",
     "DampingParadox",
     "DirectionControl",
     "FloquetResult",

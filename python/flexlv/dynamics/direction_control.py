@@ -35,9 +35,10 @@ from flexlv._validate import as_finite_array, as_finite_float, as_int, as_real
 
 if TYPE_CHECKING:
     from flexlv.dynamics.vehicle import Vehicle
+    from flexlv.maps.result import StabilityMap
     from flexlv.structure.critical import CriticalThrust
 
-__all__ = ["ControlledThrustMap", "DirectionControl", "critical_thrust_controlled", "direction_control_map"]
+__all__ = ["DirectionControl", "critical_thrust_controlled", "direction_control_map"]
 
 
 @dataclass(frozen=True)
@@ -187,88 +188,6 @@ def critical_thrust_controlled(
     )
 
 
-_KIND = {code: name for code, name in _core.OUTCOMES}
-
-
-@dataclass(frozen=True)
-class ControlledThrustMap:
-    """The critical thrust over control gain and sensor position.
-
-    Attributes
-    ----------
-    gains, sensor_x : ndarray
-        The axes (sensor positions in m from the nose).
-    thrust : ndarray
-        Critical thrust, N (``inf`` for "none"), shape ``(len(gains), len(sensor_x))``.
-    kind : ndarray of str
-        "flutter", "divergence", "none" or "failed" (reason in ``error``).
-    modes : ndarray of int
-        The 1-based modes involved, shape ``(..., 2)``.
-    frequency : ndarray
-        Where the flutter pair meets, rad/s (0 for divergence and none).
-    error : ndarray of str
-        Why a point failed ("" elsewhere).
-    """
-
-    gains: np.ndarray
-    sensor_x: np.ndarray
-    thrust: np.ndarray
-    kind: np.ndarray
-    modes: np.ndarray
-    frequency: np.ndarray
-    error: np.ndarray
-    n_modes: int
-
-    def to_xarray(self):
-        """A labelled ``xarray.Dataset`` with the dimensions ``gain`` and ``sensor_x``."""
-        import xarray as xr
-
-        dims = ("gain", "sensor_x")
-        return xr.Dataset(
-            {
-                "thrust": (dims, self.thrust, {"units": "N", "long_name": "critical thrust"}),
-                "kind": (dims, self.kind),
-                "mode_a": (dims, self.modes[..., 0]),
-                "mode_b": (dims, self.modes[..., 1]),
-                "frequency": (dims, self.frequency, {"units": "rad/s"}),
-                "error": (dims, self.error),
-            },
-            coords={
-                "gain": ("gain", self.gains, {"units": "rad/rad", "long_name": "control gain"}),
-                "sensor_x": (
-                    "sensor_x",
-                    self.sensor_x,
-                    {"units": "m", "long_name": "sensor position from the nose"},
-                ),
-            },
-            attrs={"n_modes": self.n_modes},
-        )
-
-    def plot(self, ax=None):
-        """The critical thrust against the gain, one line per sensor position, flutter drawn
-        solid and divergence dashed; returns the axes."""
-        import matplotlib.pyplot as plt
-
-        if ax is None:
-            _, ax = plt.subplots(figsize=(6.4, 4.2))
-        for j, x in enumerate(self.sensor_x):
-            (line,) = ax.plot(
-                self.gains, np.where(self.kind[:, j] == "flutter", self.thrust[:, j], np.nan), "-"
-            )
-            ax.plot(
-                self.gains,
-                np.where(self.kind[:, j] == "divergence", self.thrust[:, j], np.nan),
-                "--",
-                color=line.get_color(),
-                label=f"sensor at {x:g} m",
-            )
-        ax.set_xlabel("control gain")
-        ax.set_ylabel("critical thrust (N)")
-        ax.set_title("critical thrust: flutter solid, divergence dashed")
-        ax.legend(fontsize="small")
-        return ax
-
-
 def direction_control_map(
     vehicle,
     gains,
@@ -277,10 +196,14 @@ def direction_control_map(
     n_monitor: int = 4,
     damping=None,
     p0_max: float | None = None,
-) -> ControlledThrustMap:
+) -> StabilityMap:
     """The critical thrust of ``vehicle`` on the grid ``gains`` × ``sensor_x`` (m from the nose),
     computed in the core in parallel with the GIL released; each point exactly as
     :func:`critical_thrust_controlled`. Other arguments as :meth:`flexlv.Vehicle.critical_thrust`.
+
+    The preset of :func:`flexlv.vehicle_stability_map` on the axes ``control.gain`` and
+    ``control.sensor_x`` (the same :class:`flexlv.StabilityMap`, the same values; this one
+    builds the vehicle's model once); ``.plot(style="lines")`` draws one line per sensor.
 
     Raises
     ------
@@ -307,14 +230,23 @@ def direction_control_map(
     thrust, code, ma, mb, freq, err = model.critical_map(
         tip, [float(v) for v in gs], slopes, nm, z, pm, _core.DEFAULT_REL_TOL, vehicle.force_scale, w1
     )
-    kind = np.vectorize(_KIND.__getitem__, otypes=[object])(code).astype(str)
-    return ControlledThrustMap(
-        gains=gs,
-        sensor_x=xs,
-        thrust=thrust,
+    from flexlv.maps.result import StabilityMap
+    from flexlv.maps.vehicle_grid import kinds_of
+
+    kind = kinds_of(np.asarray(code))
+    found = np.isin(kind, ("flutter", "divergence"))
+    return StabilityMap(
+        names=("control.gain", "control.sensor_x"),
+        values=(gs, xs),
+        thrust=np.where(kind == "failed", np.nan, thrust),
         kind=kind,
-        modes=np.stack([ma, mb], axis=-1),
-        frequency=freq,
+        modes=np.stack([ma, mb], axis=-1).astype(np.int64),
+        frequency=np.where(found, freq, np.nan),
+        thrust_max=np.where(kind == "failed", np.nan, pm * vehicle.force_scale),
         error=np.asarray(err, dtype=str).reshape(code.shape),
         n_modes=model.n,
+        n_monitor=nm,
+        damping=None if z is None else tuple(float(v) for v in z),
+        vehicle=vehicle,
+        control=DirectionControl(0.0, L),
     )

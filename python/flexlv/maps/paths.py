@@ -16,6 +16,7 @@ if TYPE_CHECKING:
     from flexlv.dynamics.vehicle import Vehicle
 
 __all__ = [
+    "CONTROL_AXES",
     "FIELDS",
     "PAPER_AXES",
     "UNITS",
@@ -68,6 +69,12 @@ _PAPER = {
     "ks": ("EI/L^3", "shear joint stiffness"),
 }
 _PATH = re.compile(r"^(segments|joints|point_masses)\[(\d{1,6})\]\.([a-z_]{1,20})$")
+#: The direction-control axes of a vehicle map (:class:`flexlv.DirectionControl`'s fields):
+#: name -> (unit, description).
+CONTROL_AXES = {
+    "control.gain": ("rad/rad", "direction-control gain"),
+    "control.sensor_x": ("m", "direction-control sensor position from the nose"),
+}
 _ALLOWED = (
     "segments[i].(length|ei|mass_per_length), joints[i].(kr|ks|cr|cs), point_masses[i].(x|mass|inertia)"
 )
@@ -94,6 +101,8 @@ def parse_path(vehicle, path, what: str = "parameters") -> Path_:
 
 
 def path_name(p: Path_) -> str:
+    if p[0] == "control":
+        return f"control.{p[2]}"
     return f"{p[0]}[{p[1]}].{p[2]}"
 
 
@@ -101,6 +110,8 @@ def axis_unit(name: str) -> str:
     """The unit of a map axis (a field path or one of the paper's axes)."""
     if name in _PAPER:
         return _PAPER[name][0]
+    if name in CONTROL_AXES:
+        return CONTROL_AXES[name][0]
     m = _PATH.match(name)
     return UNITS[(m.group(1), m.group(3))] if m else ""
 
@@ -108,6 +119,8 @@ def axis_unit(name: str) -> str:
 def axis_description(name: str) -> str:
     if name in _PAPER:
         return _PAPER[name][1]
+    if name in CONTROL_AXES:
+        return CONTROL_AXES[name][1]
     m = _PATH.match(name)
     return _DESCRIPTION[(m.group(1), m.group(3))] if m else name
 

@@ -31,8 +31,10 @@ import numpy as np
 import flexlv
 from flexlv import _core
 from flexlv._validate import as_finite_float, as_int
+from flexlv.dynamics.direction_control import DirectionControl
 from flexlv.maps._plot import TYPE_ORDER as _TYPE_ORDER  # matplotlib is imported lazily there
 from flexlv.maps.paths import (
+    CONTROL_AXES,
     PAPER_AXES,
     axis_description,
     axis_unit,
@@ -102,6 +104,9 @@ class StabilityMap:
         The modal damping ratios, or None (undamped; joint dashpots damp the vehicle anyway).
     vehicle : flexlv.Vehicle or None
         The vehicle whose fields were varied (None on the paper's preset).
+    control : flexlv.DirectionControl or None
+        The direction control of every point (None: the follower thrust), its ``gain`` and
+        ``sensor_x`` replaced on the axes ``control.gain`` and ``control.sensor_x``.
     thrust_unit, frequency_unit : str
         ``"N"`` and ``"rad/s"``; on the paper's preset ``"EI/L^2"`` and ``"omega_1(0)"``
         (``omega / omega_1(0)`` of the configuration).
@@ -127,6 +132,7 @@ class StabilityMap:
     resumed: int = 0
     computed: int = 0
     checkpoint_dropped: int = 0
+    control: DirectionControl | None = None
 
     def __post_init__(self):
         problem = self._problem()
@@ -147,12 +153,18 @@ class StabilityMap:
             if self.vehicle is None:
                 return "a map over vehicle fields carries its vehicle"
             for n in names:
+                if n in CONTROL_AXES:
+                    if self.control is None:
+                        return f"the axis {n} needs the map's control (a flexlv.DirectionControl)"
+                    continue
                 try:
                     parse_path(self.vehicle, n)
                 except (TypeError, ValueError) as exc:
                     return str(exc)
-        elif self.vehicle is not None:
-            return "the paper's map (l1, kr, ks) carries no vehicle"
+            if self.control is not None and not isinstance(self.control, DirectionControl):
+                return f"control must be a flexlv.DirectionControl or None, got {type(self.control).__name__}"
+        elif self.vehicle is not None or self.control is not None:
+            return "the paper's map (l1, kr, ks) carries no vehicle and no control"
         for n, v in zip(names, values):
             if not isinstance(v, np.ndarray) or v.ndim != 1 or v.size == 0 or v.dtype.kind != "f":
                 return f"the values of {n} must be a non-empty 1-D float array"
@@ -329,7 +341,8 @@ class StabilityMap:
         """The vehicle at grid index ``index`` (one integer per axis). On the paper's map the
         non-dimensional vehicle ``L = EI = m = 1``; else the map's vehicle with the fields
         changed, its IMU and force point kept (a force point at the tail stays at the tail; an
-        IMU beyond the tail of a shortened vehicle goes to the default position)."""
+        IMU beyond the tail of a shortened vehicle goes to the default position). The control
+        of the point is :meth:`control_at`."""
         idx = self._index(index)
         point = {n: float(v[i]) for n, v, i in zip(self.names, self.values, idx)}
         if self.paper:
@@ -339,11 +352,22 @@ class StabilityMap:
             return Vehicle.two_segment(l1, 1.0 - l1, 1.0, 1.0, point["kr"], point["ks"])
         base = self.vehicle
         assert base is not None  # checked on construction
-        w = vehicle_of(base, [(*parse_path(base, n), v) for n, v in point.items()])
+        w = vehicle_of(base, [(*parse_path(base, n), v) for n, v in point.items() if n not in CONTROL_AXES])
         x_force = w.length if base.x_force == base.length else base.x_force
         return w.replace(
             x_imu=base.x_imu if base.x_imu <= w.length else None,
             x_force=x_force if x_force <= w.length else None,
+        )
+
+    def control_at(self, *index: int) -> DirectionControl | None:
+        """The direction control at grid index ``index``: the map's ``control`` with the
+        ``control.gain`` and ``control.sensor_x`` of the point (None: the follower thrust)."""
+        idx = self._index(index)
+        if self.control is None:
+            return None
+        point = {n: float(v[i]) for n, v, i in zip(self.names, self.values, idx)}
+        return DirectionControl(
+            point.get("control.gain", self.control.gain), point.get("control.sensor_x", self.control.sensor_x)
         )
 
     def beam(self, i: int, j: int, k: int):
@@ -410,6 +434,7 @@ class StabilityMap:
                 n_modes=n_hi,
                 n_monitor=self.n_monitor,
                 damping=None if self.damping is None else self.damping[0],
+                control=self.control,
                 **kwargs,
             )
         return MapConvergence(low=self, high=high)
@@ -461,6 +486,11 @@ class StabilityMap:
             "n_monitor": int(self.n_monitor),
             "damping": json.dumps(None if self.damping is None else list(self.damping)),
             "vehicle": json.dumps(None if self.vehicle is None else vehicle_json(self.vehicle)),
+            "control": json.dumps(
+                None
+                if self.control is None
+                else {"gain": self.control.gain, "sensor_x": self.control.sensor_x}
+            ),
             "thrust_unit": tu,
             "frequency_unit": fu,
             "flexlv_version": flexlv.__version__,
@@ -543,6 +573,9 @@ class StabilityMap:
         ``"surface"``; returns the figure. On a vehicle map over one or two parameters: a curve
         marked by kind, or a colour map (MN) with the flutter/divergence boundary and the failed
         points; an axis spanning more than a factor 20 is drawn logarithmic; returns the axes.
+        ``style="lines"`` on a map over two parameters: the critical thrust against the first,
+        one line per value of the second, flutter solid and divergence dashed (the direction
+        control's gain and sensor, say).
         """
         if self.paper:
             from flexlv.maps import _plot as _maps_plot
@@ -553,8 +586,12 @@ class StabilityMap:
             if ax is not None and len(idx) != 1:
                 raise ValueError("ax: pass l1_index as well to draw into a given axes")
             return _maps_plot.map_figure(self, idx, style, ax)
-        if l1_index is not None or style != "heatmap":
-            raise ValueError("l1_index, style: only for the paper's map (l1, kr, ks)")
+        if l1_index is not None:
+            raise ValueError("l1_index: only for the paper's map (l1, kr, ks)")
+        if style == "lines":
+            return _plot_lines(self, ax)
+        if style != "heatmap":
+            raise ValueError(f"style must be 'heatmap' or 'lines' on a vehicle map, got {style!r}")
         return _plot_vehicle_map(self, ax, cmap)
 
     def __repr__(self) -> str:
@@ -659,6 +696,14 @@ def _arguments_of(ds) -> dict:
         out["vehicle"] = None if vehicle is None else vehicle_from_json(vehicle)
     except (TypeError, ValueError, KeyError, AttributeError) as exc:
         raise ValueError(f"the attribute 'vehicle' is not a vehicle ({type(exc).__name__}: {exc})") from None
+    control = _json_attr(ds, "control") if "control" in ds.attrs else None
+    if control is not None:
+        if not isinstance(control, dict) or set(control) != {"gain", "sensor_x"}:
+            raise ValueError("the attribute 'control' must be null or {gain, sensor_x}")
+        try:
+            out["control"] = DirectionControl(control["gain"], control["sensor_x"])
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"the attribute 'control' is not a direction control ({exc})") from None
     for unit in ("thrust_unit", "frequency_unit"):
         u = _attr(ds, unit)
         if not isinstance(u, str):
@@ -712,6 +757,31 @@ def _check_declared(ds) -> None:
 def _log_scale(setter, v: np.ndarray) -> None:
     if v.size > 1 and np.all(v > 0) and v.max() / v.min() > 20:
         setter("log")
+
+
+def _plot_lines(m: StabilityMap, ax):
+    import matplotlib.pyplot as plt
+
+    if len(m.names) != 2:
+        raise ValueError(f"plot: style 'lines' needs a map over two parameters, this one has {len(m.names)}")
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6.4, 4.2))
+    (x, y), units = m.values, [axis_unit(n) for n in m.names]
+    mn = np.where(np.isfinite(m.thrust), m.thrust / 1e6, np.nan)
+    for j, v in enumerate(y):
+        (line,) = ax.plot(x, np.where(m.kind[:, j] == "flutter", mn[:, j], np.nan), "-")
+        ax.plot(
+            x,
+            np.where(m.kind[:, j] == "divergence", mn[:, j], np.nan),
+            "--",
+            color=line.get_color(),
+            label=f"{axis_description(m.names[1])} {v:g} {units[1]}",
+        )
+    ax.set_xlabel(f"{axis_description(m.names[0])} [{units[0]}]")
+    ax.set_ylabel("critical thrust [MN]")
+    ax.set_title("critical thrust: flutter solid, divergence dashed")
+    ax.legend(fontsize="small")
+    return ax
 
 
 def _plot_vehicle_map(m: StabilityMap, ax, cmap: str):

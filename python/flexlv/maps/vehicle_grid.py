@@ -4,9 +4,11 @@
 critical thrust on the grid of every combination of the given values (SI units of the field, any
 spacing: log or linear), with the vehicle's other properties unchanged. A parameter is named by
 its path (:mod:`flexlv.maps.paths`): ``segments[i].length | ei | mass_per_length``,
-``joints[i].kr | ks | cr | cs``, ``point_masses[i].x | mass | inertia``. Every entry is what
-:meth:`flexlv.Vehicle.critical_thrust` returns for that vehicle (undamped, or damped with modal
-``damping`` ratios and the joint dashpots). The result is a :class:`flexlv.StabilityMap`.
+``joints[i].kr | ks | cr | cs``, ``point_masses[i].x | mass | inertia``, and the direction
+control's ``control.gain`` and ``control.sensor_x`` (:class:`flexlv.DirectionControl`, docs/theory.md
+§10). Every entry is what :meth:`flexlv.Vehicle.critical_thrust` returns for that vehicle
+(undamped, or damped with modal ``damping`` ratios and the joint dashpots; under the point's
+direction control if the map has one). The result is a :class:`flexlv.StabilityMap`.
 
 The chunking, the executors (thread and process pools, Dask), the checkpoint and resume and the
 Ctrl-C handling are :mod:`flexlv._work`'s, as for :func:`flexlv.stability_map`: in this process
@@ -22,6 +24,13 @@ Examples
 >>> m = flexlv.vehicle_stability_map(v, {"joints[0].kr": np.logspace(8, 11, 4)}, progress=False)
 >>> m.shape
 (4,)
+
+The maximum controlled follower force over gain and sensor position is one map:
+
+>>> c = flexlv.vehicle_stability_map(v, {"control.gain": [0.0, 0.5, 1.0],
+...                                      "control.sensor_x": [10.0, 20.0]}, progress=False)
+>>> c.control_at(2, 1)
+DirectionControl(gain=1.0, sensor_x=20.0)
 """
 
 from __future__ import annotations
@@ -41,8 +50,9 @@ from flexlv import _core
 from flexlv._progress import check_progress
 from flexlv._validate import as_finite_float, as_int
 from flexlv._work import DEFAULT_CHUNK_SIZE, GridWork, check_checkpoint, check_executor, run_grid
+from flexlv.dynamics.direction_control import DirectionControl
 from flexlv.dynamics.vehicle import Joint, PointMass, Segment, Vehicle, _damping_list
-from flexlv.maps.paths import UNITS, Path_, parse_path, path_name, structure_json, vehicle_of
+from flexlv.maps.paths import CONTROL_AXES, UNITS, Path_, parse_path, path_name, structure_json, vehicle_of
 from flexlv.maps.result import StabilityMap
 
 __all__ = ["MAX_VEHICLE_MAP_POINTS", "UNITS", "compute_vehicle_chunk", "vehicle_stability_map", "Structure"]
@@ -137,7 +147,7 @@ def _check_values(structure: tuple, paths: list[Path_], values: tuple, p0_max: f
     except on a map over a segment field (every combination is tried) or over the positions of
     two or more point masses (every combination of those positions).
     """
-    axes = range(len(paths))
+    axes = [a for a in range(len(paths)) if paths[a][0] != "control"]
     if any(p[0] == "segments" for p in paths):
         coupled = list(axes)
     else:
@@ -159,7 +169,42 @@ def _check_values(structure: tuple, paths: list[Path_], values: tuple, p0_max: f
                 _check_p0_max(w, p0_max, f" at {at}")
 
 
-def _map_key(structure, names, values, n_modes, n_monitor, damping, p0_max) -> str:
+def _parse(vehicle: Vehicle, name) -> Path_:
+    """The path of an axis: a vehicle field, or ``("control", 0, field)`` for a control axis."""
+    if isinstance(name, str) and name in CONTROL_AXES:
+        return ("control", 0, name.split(".", 1)[1])
+    try:
+        return parse_path(vehicle, name)
+    except ValueError as exc:
+        raise ValueError(f"{exc}; or a direction-control axis: {', '.join(CONTROL_AXES)}") from None
+
+
+def _check_control(structure, paths: list[Path_], values: tuple, control: DirectionControl | None) -> None:
+    """The control axes' values, before any work: gains in the core's range, sensors on every
+    vehicle of the grid (``0 <= sensor_x <= L``), naming the axis and the value."""
+    base = (0.0, 0.0) if control is None else (control.gain, control.sensor_x)
+    gains = [values[a] for a, p in enumerate(paths) if p == ("control", 0, "gain")]
+    xs = [values[a] for a, p in enumerate(paths) if p == ("control", 0, "sensor_x")]
+    for g in np.unique(gains[0]) if gains else [base[0]]:
+        try:
+            DirectionControl(float(g), 0.0)
+        except ValueError as exc:
+            raise ValueError(f"control.gain: {exc}") from None
+    seg = [a for a, p in enumerate(paths) if p[0] == "segments" and p[2] == "length"]
+    lengths = [
+        vehicle_of(structure, [(*paths[a], float(v)) for a, v in zip(seg, combo)]).length
+        for combo in itertools.product(*(np.unique(values[a]) for a in seg))
+    ]
+    L = min(lengths)
+    for x in np.unique(xs[0]) if xs else [base[1]]:
+        if not 0.0 <= float(x) <= L:
+            raise ValueError(
+                f"control.sensor_x = {float(x):g} m is out of range; allowed: 0 <= sensor_x <= L = {L:g} m"
+                + (" (the shortest vehicle of the grid)" if seg else "")
+            )
+
+
+def _map_key(structure, names, values, n_modes, n_monitor, damping, p0_max, control=None) -> str:
     h = hashlib.sha256()
     h.update(json.dumps(structure_json(structure), sort_keys=True).encode())
     for name, a in zip(names, values):
@@ -169,6 +214,8 @@ def _map_key(structure, names, values, n_modes, n_monitor, damping, p0_max) -> s
     h.update(
         f"{n_modes}|{n_monitor}|{damping!r}|{p0_max!r}|{_core.DEFAULT_P0_MAX!r}|{flexlv.__version__}".encode()
     )
+    if control is not None:
+        h.update(f"|control {control[0]!r} {control[1]!r}".encode())
     return h.hexdigest()
 
 
@@ -183,9 +230,11 @@ def compute_vehicle_chunk(
     n_monitor: int,
     damping: list[float] | None,
     p0_max: float | None,
+    control: tuple[float, float] | None = None,
 ) -> dict:
     """The critical thrust of the vehicles ``structure`` with ``paths[a]`` set to
-    ``columns[a][k]``, for every k (one grid point each).
+    ``columns[a][k]``, for every k (one grid point each); under the direction control
+    ``(gain, sensor_x)`` of ``control`` with the point's ``control.*`` values, if given.
 
     Returns a dict of plain arrays (it travels to and from executors): ``thrust`` (N, inf for
     "none", NaN for "failed"), ``kind`` (the core's outcome codes), ``mode_a``, ``mode_b``,
@@ -195,11 +244,19 @@ def compute_vehicle_chunk(
     n = int(columns[0].size) if columns else 0
     out = {k: np.full(n, _FILL[k], dtype=d) for k, d in _FIELD_DTYPES.items() if d != "U"}
     errors = [""] * n
+    vehicles: dict[tuple, Vehicle] = {}  # one structure (and its cached Ritz model) per change set
     for k in range(n):
-        changes = [(*p, float(col[k])) for p, col in zip(paths, columns)]
+        changes = tuple((*p, float(col[k])) for p, col in zip(paths, columns) if p[0] != "control")
+        law = None
+        if control is not None:
+            own = {p[2]: float(col[k]) for p, col in zip(paths, columns) if p[0] == "control"}
+            law = DirectionControl(own.get("gain", control[0]), own.get("sensor_x", control[1]))
         try:
-            c = vehicle_of(structure, changes).critical_thrust(
-                n_modes=n_modes, n_monitor=n_monitor, damping=damping, p0_max=p0_max
+            w = vehicles.get(changes)
+            if w is None:
+                w = vehicles[changes] = vehicle_of(structure, list(changes))
+            c = w.critical_thrust(
+                n_modes=n_modes, n_monitor=n_monitor, damping=damping, p0_max=p0_max, control=law
             )
         except (_core.ConvergenceError, ValueError) as exc:
             errors[k] = f"{type(exc).__name__}: {exc}"[:MAX_REASON]
@@ -246,6 +303,7 @@ def vehicle_stability_map(
     progress="auto",
     checkpoint=None,
     chunk_size: int | None = None,
+    control: DirectionControl | None = None,
 ) -> StabilityMap:
     """The critical thrust of ``vehicle`` on the grid of ``parameters`` (field path -> values).
 
@@ -256,7 +314,8 @@ def vehicle_stability_map(
     parameters : dict
         ``{"joints[0].kr": values, "point_masses[1].x": values, ...}``: field paths (see the
         module documentation) and their 1-D values in SI units (see :data:`UNITS`; ``inf`` is a
-        rigid joint spring). At most ``MAX_VEHICLE_MAP_POINTS`` points in all.
+        rigid joint spring), or the direction control's ``"control.gain"`` (rad/rad) and
+        ``"control.sensor_x"`` (m from the nose). At most ``MAX_VEHICLE_MAP_POINTS`` points in all.
     n_modes, n_monitor : int, optional
         Ritz modes (``1 <= n_modes <= 100``) and monitored modes (``1 <= n_monitor <= n_modes``).
     damping : float or array_like, optional
@@ -270,6 +329,11 @@ def vehicle_stability_map(
         ``distributed.Client``, its ``get_executor()`` or a scheduler address), a tqdm bar
         or a callback ``progress(n_done, n_total)``, a checkpoint file (resumed when written for
         the same arguments, refused when for others), points per chunk.
+    control : flexlv.DirectionControl, optional
+        The direction control of every point (:meth:`flexlv.Vehicle.critical_thrust`'s
+        ``control``), its gain and sensor replaced on the ``control.*`` axes. Default: None, the
+        follower thrust; with a ``control.*`` axis and no ``control``, ``DirectionControl(0.0, L)``
+        (the sensor at the tail, gain 0).
 
     Returns
     -------
@@ -296,7 +360,7 @@ def vehicle_stability_map(
         raise ValueError("parameters: a non-empty dict {'joints[0].kr': values, ...}")
     n = as_int("n_modes", n_modes, 1, _core.MAX_MODES)
     nm = as_int("n_monitor", n_monitor, 1, n)
-    paths = [parse_path(vehicle, p) for p in parameters]
+    paths = [_parse(vehicle, p) for p in parameters]
     names = tuple(path_name(p) for p in paths)
     if len(set(names)) != len(names):
         dup = next(x for x in names if names.count(x) > 1)
@@ -311,14 +375,21 @@ def vehicle_stability_map(
     check_executor(executor)
     check_progress(progress)
     ckpt_path = check_checkpoint(checkpoint)
+    if control is not None and not isinstance(control, DirectionControl):
+        raise TypeError(f"control must be a flexlv.DirectionControl or None, got {type(control).__name__}")
+    if control is None and any(p[0] == "control" for p in paths):
+        control = DirectionControl(0.0, vehicle.length)
     structure = _structure(vehicle)
     _check_values(structure, paths, values, pm)  # every argument is checked before the file is touched
+    if control is not None:
+        _check_control(structure, paths, values, control)
+    law = None if control is None else (control.gain, control.sensor_x)
 
     shape = tuple(v.size for v in values)
     columns = tuple(g.ravel() for g in np.meshgrid(*values, indexing="ij"))
 
     def arguments(s: int, e: int) -> tuple:
-        return structure, paths, tuple(c[s:e].copy() for c in columns), n, nm, zeta, pm
+        return structure, paths, tuple(c[s:e].copy() for c in columns), n, nm, zeta, pm, law
 
     work = GridWork(
         compute=compute_vehicle_chunk,  # looked up now, so that a replaced one is used
@@ -329,7 +400,7 @@ def vehicle_stability_map(
         check=lambda arrays: record_values_problem(arrays, n),
     )
     header = {
-        "key": _map_key(structure, names, values, n, nm, zeta, pm),
+        "key": _map_key(structure, names, values, n, nm, zeta, pm, law),
         "shape": list(shape),
         "n_modes": n,
         "n_monitor": nm,
@@ -365,4 +436,5 @@ def vehicle_stability_map(
         resumed=run.resumed,
         computed=run.computed,
         checkpoint_dropped=run.dropped,
+        control=control,
     )
