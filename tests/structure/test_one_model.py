@@ -161,10 +161,33 @@ def test_the_positional_two_segment_form_is_a_type_error_naming_two_segment():
     ei = 8.1997e10
     with pytest.raises(TypeError, match="two_segment"):
         flexlv.Vehicle(4.0, 16.0, ei, 1500.0, 3000.0 * ei / 20, 3000.0 * ei / 8000)  # type: ignore[arg-type]
+    with pytest.raises(TypeError, match="two_segment"):  # not "multiple values for argument 'x_imu'"
+        flexlv.Vehicle(4.0, 16.0, ei, 1500.0, 3000.0 * ei / 20, 3000.0 * ei / 8000, x_imu=1.0)  # type: ignore[arg-type]
+    # the stations by position or by keyword, never both
+    segs, joints = (
+        [flexlv.Segment(4.0, ei, 1500.0), flexlv.Segment(16.0, ei, 1500.0)],
+        [flexlv.Joint(1e9, 1e10)],
+    )
+    by_position = flexlv.Vehicle(segs, joints, [], 2.0, 20.0)
+    assert (by_position.x_imu, by_position.x_force) == (2.0, 20.0)
+    assert flexlv.Vehicle(segs, joints, [], 2.0).x_imu == flexlv.Vehicle(segs, joints, x_imu=2.0).x_imu
+    with pytest.raises(TypeError, match="both by position and by keyword"):
+        flexlv.Vehicle(segs, joints, [], 2.0, x_imu=3.0)
     v = flexlv.Vehicle(l1=4.0, l2=16.0, ei=ei, mass_per_length=1500.0, kr=3e3 * ei / 20, ks=3e3 * ei / 8e3)
     assert v.critical_thrust().p0_bar == pytest.approx(
         flexlv.JointedBeam(**PAPER).critical_force().p0_bar, rel=1e-9
     )
+
+
+def test_a_vehicle_pickles_to_an_equal_vehicle():
+    import pickle
+
+    for v in (flexlv.Vehicle.paper_example(), flexlv.JointedBeam(0.3, 100.0, 1000.0)):
+        back = pickle.loads(pickle.dumps(v))
+        assert back == v and hash(back) == hash(v) and type(back) is type(v)
+        assert back.critical_thrust().thrust == v.critical_thrust().thrust
+    v = flexlv.Vehicle.paper_example()
+    assert v.replace(x_imu=3.0) != v and v.replace(x_imu=v.x_imu) == v
 
 
 # ----------------------------------------------------------------------------------------------

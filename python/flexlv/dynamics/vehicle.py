@@ -171,9 +171,9 @@ class Vehicle:
         segments: Sequence[Segment] | None = None,
         joints: Sequence[Joint] = (),
         point_masses: Sequence[PointMass] = (),
+        *legacy: Any,
         x_imu: float | None = None,
         x_force: float | None = None,
-        *legacy: Any,
         l1: float | None = None,
         l2: float | None = None,
         ei: float | None = None,
@@ -181,9 +181,17 @@ class Vehicle:
         kr: float | None = None,
         ks: float | None = None,
     ):
-        if legacy or (
-            isinstance(segments, (int, float, np.integer, np.floating)) and not isinstance(segments, bool)
-        ):
+        numeric = isinstance(segments, (int, float, np.integer, np.floating)) and not isinstance(
+            segments, bool
+        )
+        if legacy and not numeric and len(legacy) <= 2:
+            # x_imu and x_force given by position (segments, joints, point_masses, x_imu, x_force)
+            if (x_imu is not None and len(legacy) >= 1) or (x_force is not None and len(legacy) == 2):
+                raise TypeError("Vehicle: x_imu / x_force given both by position and by keyword")
+            x_imu = legacy[0]
+            x_force = legacy[1] if len(legacy) == 2 else x_force
+            legacy = ()
+        if legacy or numeric:
             raise TypeError(
                 "Vehicle: segments must be a list of flexlv.Segment (at most 5 positional arguments: "
                 "segments, joints, point_masses, x_imu, x_force); for two segments "
@@ -224,6 +232,18 @@ class Vehicle:
         self.x_imu = self._position("x_imu", 0.2 * self.segments[0].length if x_imu is None else x_imu)
         self.x_force = self._position("x_force", self.length if x_force is None else x_force)
         self._models: dict[int, RitzModel] = {}
+
+    def _key(self) -> tuple:
+        return (self.segments, self.joints, self.point_masses, self.x_imu, self.x_force)
+
+    def __eq__(self, other) -> bool:
+        """Two vehicles are equal when their segments, joints, point masses and stations are."""
+        if type(other) is not type(self):
+            return NotImplemented
+        return self._key() == other._key()
+
+    def __hash__(self) -> int:
+        return hash(self._key())
 
     def __reduce__(self):
         # the core structure is rebuilt from the description (it holds no state of its own)
