@@ -1,0 +1,64 @@
+"""
+Margins of a two-stage launcher along its ascent
+================================================
+
+A 70 m, 560 t two-stage launcher of public order-of-magnitude data
+(:func:`flexlv.ascent_loop.example_launcher_ascent`): a gimballed engine, two slosh tanks (the
+first stage's oxygen, draining, and the second stage's, full), the aerodynamics of an ISA gravity
+turn with max-q near Mach 1.3, and the first-stage burn as an ascent table on which 347 t of
+propellant leave. At every frozen time the vehicle is rebuilt with the propellant left, its
+bending modes, slosh frequencies ``sqrt(a/ℓ)`` and aerodynamics recomputed, the PD gains designed
+on its rigid model, and the margins of the sampled loop evaluated (docs/theory.md §12).
+"""
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+import flexlv
+from flexlv.ascent_loop import example_launcher_ascent
+
+loop = example_launcher_ascent(n_points=7)
+print(loop)
+loop.ascent.plot()
+plt.show()
+
+# %%
+# Without a bending filter
+# ------------------------
+# The default roll-off of the loop sits far above a launcher's first bending mode at about
+# 1 Hz; the rigid design alone leaves the bending modes to their own damping.
+plain = loop.margins()
+for row in plain.table():
+    print(
+        f"t = {row['time']:5.1f} s  q = {row['dynamic_pressure'] / 1e3:5.1f} kPa  "
+        f"f1 = {row['bending_frequency']:.3f} Hz  PM = {row['phase_margin_deg']:5.1f} deg  "
+        f"mode 1 {row['bending_stabilisation']} {row['bending_margin']:6.1f}  "
+        f"meets criteria: {row['meets_criteria']}"
+    )
+plain.plot()
+plt.show()
+
+# %%
+# A bending filter that passes the criteria
+# -----------------------------------------
+# A roll-off at 0.6 Hz and a notch scheduled on each time's first bending frequency
+# (``notch_frequency="bending1"``): the first mode gain-stabilised at every time, the rigid
+# margins kept.
+filters = flexlv.control.parts.FilterChain(
+    rolloff=flexlv.control.parts.Rolloff(0.6, 0.7),
+    notch=flexlv.control.parts.Notch(bandwidth=0.5),
+)
+designed = example_launcher_ascent(n_points=7, filters=filters)
+m = designed.margins("bending1")
+print("criteria met at every time:", bool(np.all(m.meets_criteria)))
+m.plot()
+plt.show()
+
+# %%
+# The ascent with the gains scheduled
+# -----------------------------------
+# The loop flown over the burn with the gains interpolated between the frozen times, from an
+# attitude error of 0.5° at lift-off.
+r = designed.simulate(m, segment=5.0, initial_attitude=np.radians(0.5))
+r.plot()
+plt.show()

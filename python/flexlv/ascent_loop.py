@@ -1,0 +1,995 @@
+"""Margins along an ascent on which the propellant burns, and a simulation with scheduled gains.
+
+An :class:`AscentLoop` puts a launcher's flight parts — its gimballed engine, the slosh of its
+tanks (:class:`SloshTank`), its reference area and sensors — on an :class:`flexlv.ascent.Ascent`
+(the table of frozen times with the propellant left in each tank). At every frozen time
+(docs/theory.md §12):
+
+1. the vehicle is the structure with the propellant left (Eq. A1), so its modes are those of that
+   time; its axial acceleration is ``a = (T − D)/m`` (Eq. 9.1, 12.1);
+2. each tank's slosh pendulum has the mass and hinge of the liquid left and the frequency
+   ``sqrt(a/ℓ)`` (Eq. 12.2); the aerodynamics are those of the row: q̄, V, CNα, x_cp and the
+   drag as an axial coefficient (Eq. 12.3);
+3. the flight plant of §9 is the loop's airframe (Eq. 6.21); the PD gains are designed on the
+   rigid model of that point (Eq. 12.4), so they are scheduled with the flight condition;
+4. the loop's margins (rigid gain and phase, each bending mode gain- or phase-stabilised, each
+   slosh mode likewise) are those of the core on that open loop (:class:`AscentMargins`).
+
+:meth:`AscentLoop.simulate` runs the sampled loop over the ascent with the gains interpolated
+between the frozen times (Eq. 12.5-12.7, :class:`AscentResponse`).
+
+The engine's inertial reaction (tail-wags-dog, Eq. 9.10) needs the engine's angular acceleration
+inside the airframe; this airframe takes the engine angle from the loop's actuator, so the
+:class:`flexlv.flight.Engine` here carries the thrust only (its mass belongs to the structure's
+distribution anyway); an engine with mass or inertia is refused rather than dropped.
+
+Example
+-------
+>>> import flexlv
+>>> al = flexlv.ascent_loop.example_ascent_loop(n_points=3)
+>>> m = al.margins()
+>>> bool(m.bending_frequency[-1, 0] > m.bending_frequency[0, 0])
+True
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from flexlv import _core
+from flexlv._validate import as_finite_float, as_int
+from flexlv.ascent import Ascent, AscentState, Tank
+from flexlv.control.margins import LoopMargins, criteria_or_default
+from flexlv.control.operating_point import OperatingPoint, PlantGuard
+from flexlv.control.parts import (
+    FROM_VEHICLE,
+    Actuator,
+    BandwidthDesign,
+    FilterChain,
+    FromVehicle,
+    PDController,
+    SecondOrderActuator,
+)
+from flexlv.control.pitch import RigidPitch
+from flexlv.control.response import readonly
+from flexlv.dynamics.vehicle import Vehicle
+from flexlv.flight.parts import Actuator as PlantActuator
+from flexlv.flight.parts import Aerodynamics, Engine, Sensor, SloshMode
+
+__all__ = [
+    "AscentLoop",
+    "AscentMargins",
+    "AscentResponse",
+    "FlightPoint",
+    "SloshTank",
+    "example_ascent_loop",
+    "example_launcher_ascent",
+]
+
+_BENDING = re.compile(r"bending([0-9]+)")
+#: A tank whose slosh mass falls below this fraction of its slosh mass when full has no slosh
+#: mode (an empty tank; Eq. 12.2).
+MIN_SLOSH_FRACTION = 1e-3
+
+
+@dataclass(frozen=True)
+class SloshTank:
+    """The first slosh mode of a tank of the ascent (Eq. 12.2).
+
+    Parameters
+    ----------
+    tank : str
+        The name of a :class:`flexlv.ascent.Tank` of the ascent.
+    mass_fraction : float
+        Slosh mass over the propellant left (0 < mass_fraction <= 1).
+    length : float
+        Pendulum length ℓ, m (the frequency is ``sqrt(a/ℓ)``).
+    hinge_offset : float
+        The hinge lies this far ahead of the liquid's surface, m (>= 0); the surface moves aft as
+        the tank drains (settled liquid, Eq. A1).
+    damping : float
+        Damping ratio of the mode (baffles), 0 <= damping <= 10.
+    """
+
+    tank: str
+    mass_fraction: float
+    length: float
+    hinge_offset: float = 0.0
+    damping: float = 0.0
+
+    def __post_init__(self):
+        if not isinstance(self.tank, str):
+            raise TypeError(f"SloshTank.tank must be a tank name (str), got {type(self.tank).__name__}")
+        object.__setattr__(
+            self,
+            "mass_fraction",
+            as_finite_float(
+                "SloshTank.mass_fraction", self.mass_fraction, 0.0, 1.0, "0 < mass_fraction <= 1", open_lo=True
+            ),
+        )
+        object.__setattr__(
+            self,
+            "length",
+            as_finite_float("SloshTank.length", self.length, 0.0, 1e3, "0 < length <= 1e3 m", open_lo=True),
+        )
+        object.__setattr__(
+            self,
+            "hinge_offset",
+            as_finite_float("SloshTank.hinge_offset", self.hinge_offset, 0.0, 1e3, "0 <= hinge_offset <= 1e3 m"),
+        )
+        object.__setattr__(
+            self, "damping", as_finite_float("SloshTank.damping", self.damping, 0.0, 10.0, "0 <= damping <= 10")
+        )
+
+    def mode(self, tank: Tank, propellant: float) -> SloshMode | None:
+        """Eq. 12.2: the pendulum of ``propellant`` kg left in ``tank`` (None when empty)."""
+        mass = self.mass_fraction * propellant
+        if not mass > MIN_SLOSH_FRACTION * self.mass_fraction * tank.capacity:
+            return None
+        surface = tank.x_end - tank.length * propellant / tank.capacity
+        hinge = max(surface - self.hinge_offset, 0.0)
+        return SloshMode(x_hinge=hinge, mass=mass, length=self.length, damping=self.damping)
+
+
+@dataclass(frozen=True)
+class FlightPoint:
+    """The flight parts of one frozen time (Eq. 12.1-12.3).
+
+    Attributes
+    ----------
+    state : AscentState
+        The row of the ascent (time, vehicle with the propellant left, flight condition).
+    engine : Engine
+    slosh : tuple of (SloshMode or None)
+        One per :class:`SloshTank`, None for an empty tank.
+    aero : Aerodynamics or None
+        None at q̄ = 0 (lift-off, vacuum).
+    sensors : tuple of Sensor
+    axial_acceleration : float
+        ``a = (T − D)/m``, m/s² (Eq. 12.1; the slosh masses are part of ``m``).
+    """
+
+    state: AscentState
+    engine: Engine
+    slosh: tuple
+    aero: Aerodynamics | None
+    sensors: tuple
+    axial_acceleration: float
+
+    @property
+    def time(self) -> float:
+        return self.state.time
+
+    @property
+    def vehicle(self) -> Vehicle:
+        return self.state.vehicle
+
+    @property
+    def slosh_frequency(self) -> np.ndarray:
+        """Uncoupled slosh frequencies ``sqrt(a/ℓ)/(2π)``, Hz (NaN for an empty tank)."""
+        a = self.axial_acceleration
+        return np.array(
+            [math.nan if s is None else math.sqrt(max(a, 0.0) / s.length) / (2 * math.pi) for s in self.slosh]
+        )
+
+    def plant(self, n_modes: int = 4, damping=0.005):
+        """The continuous flight plant (:func:`flexlv.flight.plant`) from the engine angle."""
+        from flexlv.flight.plant import plant
+
+        return plant(
+            self.vehicle,
+            self.state.thrust,
+            engine=self.engine,
+            actuator=PlantActuator.ideal(),
+            slosh=[s for s in self.slosh if s is not None],
+            aero=self.aero,
+            sensors=list(self.sensors),
+            n_modes=n_modes,
+            damping=damping,
+        )
+
+
+def _rigid_design_model(fp: FlightPoint, plant) -> RigidPitch:
+    """Eq. 12.4: the Eq. 18 coefficients of the point's rigid vehicle (§9.4), for the gain design."""
+    f = plant.flight
+    m, inertia, x_g = f.total_mass, f.inertia, f.x_cg
+    thrust = fp.state.thrust
+    l_g = fp.engine.x_gimbal - x_g
+    if fp.aero is None:
+        n_alpha, v = 0.0, 0.0
+        x_cp = x_g
+    else:
+        n_alpha, v, x_cp = fp.aero.normal_force_slope, fp.aero.speed, fp.aero.x_cp
+    a3 = -n_alpha / (m * v) if v > 0 else 0.0
+    m_alpha = n_alpha * (x_g - x_cp) / inertia
+    b1 = thrust * l_g / inertia
+    b2 = -thrust / (m * v) if v > 0 else 0.0
+    return RigidPitch(a1=a3, a2=-m_alpha, a3=a3, a4=0.0, a5=1.0, a6=m_alpha, b1=b1, b2=b2)
+
+
+def _mode_signs(vehicle: Vehicle, n_modes: int) -> np.ndarray:
+    """+1 or −1 per mode so that every mode shape is positive at the nose (Eq. 12.7)."""
+    phi0 = vehicle.model(n_modes).modes.shape([0.0], 0)[0]
+    return np.where(phi0 < 0.0, -1.0, 1.0)
+
+
+def _airframe(fp: FlightPoint, plant, n_modes: int, damping: np.ndarray) -> tuple[_core.Airframe, list[str]]:
+    """The flight plant as the loop's airframe (Eq. 6.21): its states aligned (Eq. 12.7), the
+    bending and slosh modes it has for the margins."""
+    a = np.array(plant.A)
+    b = np.array(plant.B).ravel()
+    c = np.array(plant.C)
+    names = list(plant.state_labels)
+    outputs = list(plant.output_labels)
+    if "attitude" not in outputs or "rate" not in outputs:
+        raise ValueError("sensors: the ascent loop needs an attitude and a rate sensor")
+    s = np.ones(len(names))
+    signs = _mode_signs(fp.vehicle, n_modes)
+    for k in range(n_modes):
+        for nm in (f"eta{k + 1}", f"eta{k + 1}_rate"):
+            s[names.index(nm)] = signs[k]
+    a = s[:, None] * a * s[None, :]
+    b = s * b
+    c = c * s[None, :]
+    a, b, c, names = _without_drift(a, b, c, names, "z", "slosh")
+    if fp.aero is None:  # q = 0: the drift velocity acts on nothing either (Eq. 12.8)
+        a, b, c, names = _without_drift(a, b, c, names, "z_rate", "_rate")
+    c_att = c[outputs.index("attitude")]
+    c_rate = c[outputs.index("rate")]
+    c_theta = np.zeros(len(names))
+    c_theta[names.index("theta")] = 1.0
+    # the modes the margins assess: the plant's oscillatory poles nearest each uncoupled frequency
+    ev = np.linalg.eigvals(a)
+    osc = sorted({round(float(abs(e)), 12): e for e in ev if e.imag > 1e-9}.values(), key=abs)
+    w_bend = np.asarray(fp.vehicle.natural_frequencies(n_modes))
+    w_slosh = [2 * math.pi * f for f in fp.slosh_frequency if math.isfinite(f)]
+    zetas = list(damping) + [s_.damping for s_ in fp.slosh if s_ is not None]
+    modes = []
+    used: set[int] = set()
+    for w0, z0 in zip([*w_bend, *w_slosh], zetas):
+        free = [i for i in range(len(osc)) if i not in used]
+        if not free:
+            modes.append((w0 / (2 * math.pi), z0))
+            continue
+        i = min(free, key=lambda j: abs(math.log(abs(osc[j]) / w0)))
+        used.add(i)
+        e = osc[i]
+        modes.append((float(abs(e) / (2 * math.pi)), float(-e.real / abs(e))))
+    af = _core.Airframe(
+        np.ascontiguousarray(a),
+        b.tolist(),
+        c_att.tolist(),
+        c_rate.tolist(),
+        c_theta=c_theta.tolist(),
+        c_slope=(c_att - c_theta).tolist(),
+        modes=modes,
+    )
+    return af, names
+
+
+def _without_drift(a, b, c, names: list[str], drift: str, kind: str):
+    """Eq. 12.8: the plant without the uniform lateral translation of the vehicle and the slosh
+    masses together (position, or velocity at q = 0), which no sensor sees and which acts on no
+    other state; the slosh coordinates become relative to the drift."""
+    n = len(names)
+    iz = names.index(drift)
+    if kind == "slosh":
+        rel = [i for i, nm in enumerate(names) if nm.startswith("slosh") and not nm.endswith("_rate")]
+    else:
+        rel = [i for i, nm in enumerate(names) if nm.startswith("slosh") and nm.endswith("_rate")]
+    v = np.zeros(n)
+    v[[iz, *rel]] = 1.0
+    scale = max(float(np.max(np.abs(a))), 1.0)
+    if not (np.max(np.abs(a @ v)) <= 1e-9 * scale and np.max(np.abs(c @ v)) <= 1e-12 * max(np.max(np.abs(c)), 1.0)):
+        raise RuntimeError(f"the flight plant's {drift} translation is not free; the reduction of Eq. 12.8 does not apply")
+    keep = [i for i in range(n) if i != iz]
+    t = np.eye(n)[:, keep]
+    w = np.eye(n)[keep, :]
+    for i in rel:
+        w[keep.index(i), iz] = -1.0
+    return w @ a @ t, w @ b, c @ t, [names[i] for i in keep]
+
+
+@dataclass(frozen=True)
+class AscentMargins:
+    """Margins at every frozen time of an ascent, labelled by time and mode.
+
+    Arrays of length ``n`` (times) or ``(n, n_bending)`` / ``(n, n_slosh)``.
+
+    Attributes
+    ----------
+    time, thrust, mass, dynamic_pressure, speed, axial_acceleration : ndarray
+        s, N, kg, Pa, m/s, m/s².
+    kp, kd : ndarray
+        The scheduled PD gains (rad/rad, rad/(rad/s)).
+    stable : ndarray of bool
+        The sampled closed loop is stable.
+    gain_margin_db, lower_gain_margin_db, phase_margin_deg, delay_margin_s, crossover_hz : ndarray
+        Rigid margins (see :class:`flexlv.control.margins.LoopMargins`).
+    rigid_meets_criteria : ndarray of bool
+    bending_frequency : ndarray (n, n_bending)
+        Natural frequencies of the vehicle of each time (no thrust), Hz — those of
+        :meth:`flexlv.ascent.Ascent.table`.
+    bending_stabilisation : ndarray of str (n, n_bending)
+        ``"gain"`` or ``"phase"`` (``""``: not assessed, the mode aliases into the rigid band).
+    bending_margin : ndarray (n, n_bending)
+        dB below 0 dB (gain-stabilised) or the signed phase margin, deg (phase-stabilised).
+    bending_meets_criterion : ndarray of bool (n, n_bending)
+    slosh_tanks : tuple of str
+    slosh_frequency : ndarray (n, n_slosh)
+        ``sqrt(a/ℓ)/(2π)``, Hz (NaN: the tank is empty).
+    slosh_stabilisation, slosh_margin, slosh_meets_criterion : ndarray (n, n_slosh)
+        As for the bending modes.
+    notch_frequency : ndarray
+        Centre of the fixed notch per time, Hz (NaN: no notch).
+    margins : tuple of LoopMargins
+        The core's margins of each time (their modes: bending, then the slosh modes present).
+    """
+
+    time: np.ndarray
+    thrust: np.ndarray
+    mass: np.ndarray
+    dynamic_pressure: np.ndarray
+    speed: np.ndarray
+    axial_acceleration: np.ndarray
+    kp: np.ndarray
+    kd: np.ndarray
+    stable: np.ndarray
+    gain_margin_db: np.ndarray
+    lower_gain_margin_db: np.ndarray
+    phase_margin_deg: np.ndarray
+    delay_margin_s: np.ndarray
+    crossover_hz: np.ndarray
+    rigid_meets_criteria: np.ndarray
+    bending_frequency: np.ndarray
+    bending_stabilisation: np.ndarray
+    bending_margin: np.ndarray
+    bending_meets_criterion: np.ndarray
+    slosh_tanks: tuple
+    slosh_frequency: np.ndarray
+    slosh_stabilisation: np.ndarray
+    slosh_margin: np.ndarray
+    slosh_meets_criterion: np.ndarray
+    notch_frequency: np.ndarray
+    margins: tuple = field(repr=False)
+
+    @property
+    def n(self) -> int:
+        return int(self.time.size)
+
+    @property
+    def meets_criteria(self) -> np.ndarray:
+        """Per time: stable, the rigid criteria met and every assessed mode's criterion met."""
+        bend = np.where(self.bending_stabilisation == "", True, self.bending_meets_criterion)
+        slosh = np.where(self.slosh_stabilisation == "", True, self.slosh_meets_criterion)
+        return self.stable & self.rigid_meets_criteria & bend.all(axis=1) & slosh.all(axis=1)
+
+    def table(self) -> list[dict]:
+        """One plain dict per frozen time: the flight condition, the gains, the rigid margins,
+        ``bending_frequency`` (Hz, the first mode; ``bending_frequency_2``... for the others) with
+        each mode's stabilisation and margin, and each slosh mode's frequency, stabilisation and
+        margin (``slosh_<tank>_...``)."""
+        rows = []
+        for i in range(self.n):
+            row: dict = dict(
+                time=float(self.time[i]),
+                thrust=float(self.thrust[i]),
+                mass=float(self.mass[i]),
+                dynamic_pressure=float(self.dynamic_pressure[i]),
+                speed=float(self.speed[i]),
+                axial_acceleration=float(self.axial_acceleration[i]),
+                kp=float(self.kp[i]),
+                kd=float(self.kd[i]),
+                stable=bool(self.stable[i]),
+                gain_margin_db=float(self.gain_margin_db[i]),
+                lower_gain_margin_db=float(self.lower_gain_margin_db[i]),
+                phase_margin_deg=float(self.phase_margin_deg[i]),
+                delay_margin_s=float(self.delay_margin_s[i]),
+                notch_frequency=float(self.notch_frequency[i]),
+            )
+            for k in range(self.bending_frequency.shape[1]):
+                sfx = "" if k == 0 else f"_{k + 1}"
+                row[f"bending_frequency{sfx}"] = float(self.bending_frequency[i, k])
+                row[f"bending_stabilisation{sfx}"] = str(self.bending_stabilisation[i, k])
+                row[f"bending_margin{sfx}"] = float(self.bending_margin[i, k])
+            for k, name in enumerate(self.slosh_tanks):
+                row[f"slosh_{name}_frequency"] = float(self.slosh_frequency[i, k])
+                row[f"slosh_{name}_stabilisation"] = str(self.slosh_stabilisation[i, k])
+                row[f"slosh_{name}_margin"] = float(self.slosh_margin[i, k])
+            row["meets_criteria"] = bool(self.meets_criteria[i])
+            rows.append(row)
+        return rows
+
+    def to_xarray(self):
+        """The margins as an ``xarray.Dataset`` on the dimensions ``time``, ``bending_mode``
+        (1, 2, ...) and ``slosh_tank`` (the tank names)."""
+        import xarray as xr
+
+        per_time = (
+            "thrust",
+            "mass",
+            "dynamic_pressure",
+            "speed",
+            "axial_acceleration",
+            "kp",
+            "kd",
+            "stable",
+            "gain_margin_db",
+            "lower_gain_margin_db",
+            "phase_margin_deg",
+            "delay_margin_s",
+            "crossover_hz",
+            "rigid_meets_criteria",
+            "notch_frequency",
+        )
+        data = {k: (("time",), np.asarray(getattr(self, k))) for k in per_time}
+        for k in ("frequency", "stabilisation", "margin", "meets_criterion"):
+            data[f"bending_{k}"] = (("time", "bending_mode"), np.asarray(getattr(self, f"bending_{k}")))
+            data[f"slosh_{k}"] = (("time", "slosh_tank"), np.asarray(getattr(self, f"slosh_{k}")))
+        return xr.Dataset(
+            data,
+            coords=dict(
+                time=np.asarray(self.time),
+                bending_mode=np.arange(1, self.bending_frequency.shape[1] + 1),
+                slosh_tank=list(self.slosh_tanks),
+            ),
+        )
+
+    def plot(self, ax=None, modes: int = 3):
+        """Rigid margins, the bending and the slosh modes' margins and the first bending and
+        slosh frequencies along the ascent; returns the four axes."""
+        import matplotlib.pyplot as plt
+
+        from flexlv.control._params import axes
+
+        modes = as_int("modes", modes, 0, 100)
+        ax = axes(ax, 4, lambda: plt.subplots(4, 1, sharex=True, figsize=(7, 10))[1])
+        t = self.time
+        ax[0].plot(t, self.gain_margin_db, "o-", label="upper GM [dB]")
+        ax[0].plot(t, self.lower_gain_margin_db, "s--", label="lower GM [dB]")
+        ax[0].plot(t, self.phase_margin_deg, "^-", label="PM [deg]")
+        ax[0].set_ylabel("rigid margins")
+        for k in range(min(modes, self.bending_frequency.shape[1])):
+            ph = self.bending_stabilisation[:, k] == "phase"
+            g = self.bending_stabilisation[:, k] == "gain"
+            v = self.bending_margin[:, k]
+            ax[1].plot(t, np.where(ph, v, np.nan), "o-", color=f"C{k}", label=f"mode {k + 1} phase [deg]")
+            ax[1].plot(t, np.where(g, v, np.nan), "s--", color=f"C{k}", label=f"mode {k + 1} gain [dB]")
+        ax[1].set_ylabel("bending margins")
+        for k, name in enumerate(self.slosh_tanks):
+            ph = self.slosh_stabilisation[:, k] == "phase"
+            g = self.slosh_stabilisation[:, k] == "gain"
+            v = self.slosh_margin[:, k]
+            ax[2].plot(t, np.where(ph, v, np.nan), "o-", color=f"C{k + 5}", label=f"{name} phase [deg]")
+            ax[2].plot(t, np.where(g, v, np.nan), "s--", color=f"C{k + 5}", label=f"{name} gain [dB]")
+        ax[2].set_ylabel("slosh margins")
+        for k in range(min(modes, self.bending_frequency.shape[1])):
+            ax[3].plot(t, self.bending_frequency[:, k], "o-", color=f"C{k}", label=f"bending {k + 1}")
+        for k, name in enumerate(self.slosh_tanks):
+            ax[3].plot(t, self.slosh_frequency[:, k], "x:", color=f"C{k + 5}", label=f"slosh {name}")
+        ax[3].set_ylabel("frequency [Hz]")
+        ax[3].set_xlabel("flight time [s]")
+        for a in ax[:3]:
+            a.axhline(0.0, color="k", lw=0.6)
+        for a in ax:
+            a.grid(True, alpha=0.3)
+            a.legend(fontsize=7, ncol=2)
+        return ax
+
+
+@dataclass(frozen=True)
+class AscentResponse:
+    """A simulation over the ascent with scheduled gains (:meth:`AscentLoop.simulate`).
+
+    Attributes
+    ----------
+    time : ndarray
+        Flight time of each sample, s.
+    theta : ndarray
+        Rigid attitude, rad.
+    theta_t : ndarray
+        Blended sensed attitude (rigid plus elastic rotation), rad.
+    delta : ndarray
+        Engine angle, rad.
+    segment_start : ndarray
+        Start time of each segment of constant matrices, s.
+    kp, kd : ndarray
+        The gains of each segment.
+    spectral_radius : ndarray
+        The frozen closed loop's spectral radius of each segment.
+    fs : float
+        Control rate, Hz.
+    """
+
+    time: np.ndarray
+    theta: np.ndarray
+    theta_t: np.ndarray
+    delta: np.ndarray
+    segment_start: np.ndarray
+    kp: np.ndarray
+    kd: np.ndarray
+    spectral_radius: np.ndarray
+    fs: float
+
+    def plot(self, ax=None):
+        """Attitude, sensed attitude and engine angle against the flight time; returns the axes."""
+        import matplotlib.pyplot as plt
+
+        from flexlv.control._params import axes
+
+        ax = axes(ax, 2, lambda: plt.subplots(2, 1, sharex=True, figsize=(7, 5))[1])
+        ax[0].plot(self.time, np.degrees(self.theta), label="θ rigid")
+        ax[0].plot(self.time, np.degrees(self.theta_t), lw=0.7, label="θ sensed")
+        ax[0].set_ylabel("attitude [deg]")
+        ax[1].plot(self.time, np.degrees(self.delta), "C2")
+        ax[1].set_ylabel("engine angle [deg]")
+        ax[1].set_xlabel("flight time [s]")
+        for a in ax:
+            a.grid(True, alpha=0.3)
+        ax[0].legend(fontsize=7)
+        return ax
+
+
+class AscentLoop:
+    """The pitch loop of a launcher along an ascent: the flight parts per frozen time, the
+    margins of each time and a simulation with the gains scheduled on them (theory §12).
+
+    Parameters
+    ----------
+    ascent : flexlv.ascent.Ascent
+        The table of frozen times (the vehicle of each with its propellant).
+    engine : flexlv.flight.Engine
+        The gimballed engine (thrust only: ``mass = inertia = 0``; its mass is in the structure).
+    reference_area : float
+        S, m² (the normal force ``q̄ S CNα α``; the drag column gives ``C_A = D/(q̄ S)``).
+    slosh : sequence of SloshTank
+        One per sloshing tank (default none).
+    sensors : sequence of flexlv.flight.Sensor, optional
+        An attitude and a rate sensor at least (default: both at the structure's ``x_imu``).
+    actuator : Actuator or SecondOrderActuator
+        The loop's actuator from the command to the engine angle (default the loop's first order).
+    controller : BandwidthDesign
+        The PD design repeated at every frozen time (default: the bandwidth following the lift-off
+        vehicle's first bending mode, theory Eq. 6.24).
+    filters : FilterChain
+        Roll-off and notch (a fixed notch's centre: ``notch_frequency`` of :meth:`margins`).
+    fs : float
+        Control rate, Hz (default: from the lift-off vehicle's first bending mode, Eq. 6.24).
+    n_modes : int
+        Bending modes of the plant (1 to 20).
+    damping : float
+        Modal damping ratio of the bending modes.
+    """
+
+    def __init__(
+        self,
+        ascent: Ascent,
+        *,
+        engine: Engine,
+        reference_area: float,
+        slosh: Sequence[SloshTank] = (),
+        sensors: Sequence[Sensor] | None = None,
+        actuator: Actuator | SecondOrderActuator = Actuator(),
+        controller: BandwidthDesign = BandwidthDesign(),
+        filters: FilterChain = FilterChain(),
+        fs: float | FromVehicle = FROM_VEHICLE,
+        n_modes: int = 4,
+        damping: float = 0.005,
+    ):
+        if not isinstance(ascent, Ascent):
+            raise TypeError(f"ascent must be a flexlv.ascent.Ascent, got {type(ascent).__name__}")
+        if not isinstance(engine, Engine):
+            raise TypeError(f"engine must be a flexlv.flight.Engine, got {type(engine).__name__}")
+        if engine.mass != 0.0 or engine.inertia != 0.0:
+            raise ValueError(
+                f"engine: mass = {engine.mass:g} kg, inertia = {engine.inertia:g} kg m^2; allowed: 0 and 0 "
+                "(the ascent loop's airframe takes the engine angle from the loop's actuator, without the "
+                "engine's inertial reaction; put the engine's mass in the structure)"
+            )
+        if engine.x_gimbal > ascent.structure.length:
+            raise ValueError(
+                f"engine.x_gimbal = {engine.x_gimbal:g} m; allowed: <= L = {ascent.structure.length:g} m"
+            )
+        if not isinstance(actuator, (Actuator, SecondOrderActuator)):
+            raise TypeError(f"actuator must be an Actuator or SecondOrderActuator, got {type(actuator).__name__}")
+        if not isinstance(controller, BandwidthDesign):
+            raise TypeError(f"controller must be a BandwidthDesign, got {type(controller).__name__}")
+        if not isinstance(filters, FilterChain):
+            raise TypeError(f"filters must be a FilterChain, got {type(filters).__name__}")
+        self.ascent = ascent
+        self.engine = engine
+        self.reference_area = as_finite_float(
+            "reference_area", reference_area, 0.0, 1e4, "0 < reference_area <= 1e4 m^2", open_lo=True
+        )
+        if isinstance(slosh, SloshTank) or not isinstance(slosh, Sequence):
+            raise TypeError("slosh must be a list of flexlv.ascent_loop.SloshTank")
+        names = [t.name for t in ascent.tanks]
+        for i, s in enumerate(slosh):
+            if not isinstance(s, SloshTank):
+                raise TypeError(f"slosh[{i}] must be a SloshTank, got {type(s).__name__}")
+            if s.tank not in names:
+                raise ValueError(f"slosh[{i}].tank = {s.tank!r}; allowed: a tank of the ascent, {names}")
+        self.slosh = tuple(slosh)
+        x_imu = ascent.structure.x_imu
+        se = (Sensor("attitude", x_imu), Sensor("rate", x_imu)) if sensors is None else tuple(sensors)
+        for i, s in enumerate(se):
+            if not isinstance(s, Sensor):
+                raise TypeError(f"sensors[{i}] must be a flexlv.flight.Sensor, got {type(s).__name__}")
+        if {s.kind for s in se} != {"attitude", "rate"}:
+            raise ValueError("sensors: the ascent loop needs an attitude and a rate sensor")
+        self.sensors = se
+        self.actuator = actuator
+        self.controller = controller
+        self.filters = filters
+        self.n_modes = as_int("n_modes", n_modes, 1, 20)
+        self.damping = as_finite_float("damping", damping, 0.0, 10.0, "0 <= damping <= 10")
+        f1 = float(ascent.vehicle(0).natural_frequencies(1)[0]) / (2 * math.pi)
+        vd = _core.loop_vehicle_defaults(f1)
+        self.fs = vd.fs if fs is FROM_VEHICLE else as_finite_float("fs", fs, 1.0, 1e6, "1 <= fs <= 1e6 Hz")
+        bw = controller.bandwidth
+        self.bandwidth = float(vd.bandwidth if isinstance(bw, FromVehicle) else bw)
+
+    # -- the frozen times ------------------------------------------------------------------------
+    def flight_point(self, t: float) -> FlightPoint:
+        """The flight parts at flight time ``t`` (s, within the table; Eq. 12.1-12.3)."""
+        state = self.ascent.at(t)
+        return self._point(state)
+
+    def _point(self, state: AscentState) -> FlightPoint:
+        tanks = {tk.name: tk for tk in self.ascent.tanks}
+        slosh = tuple(s.mode(tanks[s.tank], state.propellant[s.tank]) for s in self.slosh)
+        mass = state.vehicle.mass + sum(s.mass for s in slosh if s is not None)
+        q = state.dynamic_pressure
+        aero = None
+        if q > 0.0:
+            aero = Aerodynamics(
+                dynamic_pressure=q,
+                speed=state.speed,
+                reference_area=self.reference_area,
+                cn_alpha=state.cn_alpha,
+                x_cp=state.x_cp,
+                axial_coefficient=state.drag / (q * self.reference_area),
+            )
+        accel = (state.thrust - state.drag) / mass
+        return FlightPoint(state, self.engine, slosh, aero, self.sensors, float(accel))
+
+    def points(self) -> tuple[FlightPoint, ...]:
+        """The flight parts of every row of the table."""
+        return tuple(self._point(s) for s in self.ascent.points())
+
+    def _loop(self, fp: FlightPoint, gains: tuple[float, float] | None, notch_frequency):
+        """The operating point of ``fp`` (gains designed there unless given), its state names."""
+        from flexlv.control.loop import PitchLoop
+
+        plant = fp.plant(self.n_modes, self.damping)
+        rigid = _rigid_design_model(fp, plant)
+        if gains is None:
+            kp, kd = _core.pd_gains(list(rigid.a), list(rigid.b), self.bandwidth, self.controller.damping)
+        else:
+            kp, kd = gains
+        controller = PDController(kp, kd, self.controller.ki, self.controller.delay_samples)
+        loop = PitchLoop(
+            fp.vehicle,
+            controller=controller,
+            actuator=self.actuator,
+            filters=self.filters,
+            fs=self.fs,
+            rigid=rigid,
+            n_modes=self.n_modes,
+            damping=self.damping,
+        )
+        af, names = _airframe(fp, plant, self.n_modes, np.full(self.n_modes, self.damping))
+        notch = None if notch_frequency is None else "fixed"
+        cfg = loop.config(notch, notch_frequency)
+        point = OperatingPoint(
+            thrust=fp.state.thrust,
+            notch=notch,
+            notch_frequency=notch_frequency,
+            notch_start=notch_frequency,
+            elastic=None,
+            airframe=af,
+            config=cfg,
+            fs=self.fs,
+            min_frequency=loop.min_frequency(),
+            deflection_limit=loop.deflection_limit,
+            rate_limit=loop.rate_limit,
+            plain_config=loop.config(None),
+        )
+        return point, names, (float(kp), float(kd))
+
+    def operating_point(self, t: float, notch_frequency: float | None = None) -> OperatingPoint:
+        """The loop frozen at flight time ``t`` [s] with its gains designed there and a fixed
+        notch at ``notch_frequency`` [Hz] (None: no notch); its ``open_loop()``, ``margins()``,
+        ``bode()``... are those of the flight plant (Eq. 6.21)."""
+        return self._loop(self.flight_point(t), None, self._notch(notch_frequency))[0]
+
+    def _notch(self, notch_frequency):
+        if notch_frequency is None:
+            return None
+        return as_finite_float(
+            "notch_frequency", notch_frequency, 0.0, self.fs / 2, f"0 < notch_frequency < {self.fs / 2:g} Hz",
+            open_lo=True,
+        )
+
+    def margins(self, notch_frequency=None, *, criteria=None) -> AscentMargins:
+        """The margins at every frozen time of the table (Eq. 12.4).
+
+        ``notch_frequency``: None (no notch), a frequency [Hz] for a fixed notch at every time,
+        or ``"bending1"``, ``"bending2"``...: a notch scheduled on that bending mode's frequency
+        under each time's thrust (the plant's pole, as the filter of a scheduled design tracks it).
+        """
+        crit = criteria_or_default(criteria)
+        pts = self.points()
+        n, nb, ns = len(pts), self.n_modes, len(self.slosh)
+        rows: list[LoopMargins] = []
+        gains, nfs = [], []
+        sl_f = np.full((n, ns), np.nan)
+        b_st = np.full((n, nb), "", dtype=object)
+        b_m = np.full((n, nb), np.nan)
+        b_ok = np.zeros((n, nb), dtype=bool)
+        s_st = np.full((n, ns), "", dtype=object)
+        s_m = np.full((n, ns), np.nan)
+        s_ok = np.zeros((n, ns), dtype=bool)
+        for i, fp in enumerate(pts):
+            if isinstance(notch_frequency, str):
+                k = _BENDING.fullmatch(notch_frequency)
+                if k is None or not 1 <= int(k.group(1)) <= nb:
+                    raise ValueError(
+                        f"notch_frequency = {notch_frequency!r}; allowed: None, a frequency in Hz or "
+                        f"'bending1' ... 'bending{nb}'"
+                    )
+                probe, _, _ = self._loop(fp, None, None)
+                nf = self._notch(probe.airframe.modes[int(k.group(1)) - 1][0])
+            else:
+                nf = self._notch(notch_frequency)
+            point, _, g = self._loop(fp, None, nf)
+            with PlantGuard("thrust", fp.state.thrust):
+                m = point.margins(crit)
+            rows.append(m)
+            gains.append(g)
+            nfs.append(math.nan if nf is None else nf)
+            sl_f[i] = fp.slosh_frequency
+            for k in range(nb):
+                b_st[i, k], b_m[i, k], b_ok[i, k] = _mode_row(m, k)
+            j = nb
+            for k, s in enumerate(fp.slosh):
+                if s is not None:
+                    s_st[i, k], s_m[i, k], s_ok[i, k] = _mode_row(m, j)
+                    j += 1
+        st = self.ascent
+        return AscentMargins(
+            time=readonly(st.time.copy()),
+            thrust=readonly(st.thrust.copy()),
+            mass=readonly(np.array([fp.vehicle.mass + sum(s.mass for s in fp.slosh if s) for fp in pts])),
+            dynamic_pressure=readonly(st.dynamic_pressure.copy()),
+            speed=readonly(st.speed.copy()),
+            axial_acceleration=readonly(np.array([fp.axial_acceleration for fp in pts])),
+            kp=readonly(np.array([g[0] for g in gains])),
+            kd=readonly(np.array([g[1] for g in gains])),
+            stable=readonly(np.array([bool(m.stable[0]) for m in rows])),
+            gain_margin_db=readonly(np.array([m.gain_margin_db[0] for m in rows])),
+            lower_gain_margin_db=readonly(np.array([m.lower_gain_margin_db[0] for m in rows])),
+            phase_margin_deg=readonly(np.array([m.phase_margin_deg[0] for m in rows])),
+            delay_margin_s=readonly(np.array([m.delay_margin_s[0] for m in rows])),
+            crossover_hz=readonly(np.array([m.crossover_hz[0] for m in rows])),
+            rigid_meets_criteria=readonly(np.array([bool(m.rigid_meets_criteria[0]) for m in rows])),
+            bending_frequency=readonly(st.bending_frequencies(nb)),
+            bending_stabilisation=readonly(b_st.astype(str)),
+            bending_margin=readonly(b_m),
+            bending_meets_criterion=readonly(b_ok),
+            slosh_tanks=tuple(s.tank for s in self.slosh),
+            slosh_frequency=readonly(sl_f),
+            slosh_stabilisation=readonly(s_st.astype(str)),
+            slosh_margin=readonly(s_m),
+            slosh_meets_criterion=readonly(s_ok),
+            notch_frequency=readonly(np.array(nfs)),
+            margins=tuple(rows),
+        )
+
+    # -- the time-varying simulation -------------------------------------------------------------
+    def simulate(
+        self,
+        schedule: AscentMargins,
+        t_start: float | None = None,
+        t_end: float | None = None,
+        *,
+        segment: float = 1.0,
+        initial_attitude: float = 0.01,
+        frozen: float | None = None,
+    ) -> AscentResponse:
+        """The sampled loop over ``[t_start, t_end]`` of the ascent with the gains of
+        ``schedule`` interpolated in time (Eq. 12.5-12.7).
+
+        The ascent is cut into segments of ``segment`` s; on each the plant is that of the
+        segment's middle time (the propellant interpolated), the gains ``kp(t), kd(t)`` linear in
+        time between the frozen rows of ``schedule`` and the notch at its interpolated centre; the
+        closed loop's state (plant, actuator, filters, controller) is carried from one segment to
+        the next, the bending coordinates in the basis of Eq. 12.7. The loop is linear (no rate
+        or deflection limit); it starts with the attitude ``initial_attitude`` [rad], at rest.
+        ``frozen`` [s]: every segment takes the plant and gains of that one time (the frozen-time
+        simulation, for checking).
+        """
+        if not isinstance(schedule, AscentMargins):
+            raise TypeError(f"schedule must be the AscentMargins of this loop, got {type(schedule).__name__}")
+        t0, t1 = float(self.ascent.time[0]), float(self.ascent.time[-1])
+        lo = t0 if t_start is None else as_finite_float("t_start", t_start, t0, t1, f"{t0:g} <= t_start <= {t1:g} s")
+        hi = t1 if t_end is None else as_finite_float("t_end", t_end, lo, t1, f"{lo:g} < t_end <= {t1:g} s")
+        if not hi > lo:
+            raise ValueError(f"t_end = {hi:g} s; allowed: t_end > t_start = {lo:g} s")
+        seg = as_finite_float("segment", segment, 1.0 / self.fs, hi - lo, f"1/fs <= segment <= {hi - lo:g} s")
+        th0 = as_finite_float("initial_attitude", initial_attitude, -1.0, 1.0, "|initial_attitude| <= 1 rad")
+        if frozen is not None:
+            frozen = as_finite_float("frozen", frozen, t0, t1, f"{t0:g} <= frozen <= {t1:g} s")
+        n_total = int(round((hi - lo) * self.fs))
+        per = max(int(round(seg * self.fs)), 1)
+        times, theta, theta_t, delta = [], [], [], []
+        starts, kps, kds, rho = [], [], [], []
+        x = None
+        prev_names: list[str] | None = None
+        k = 0
+        while k < n_total:
+            m = min(per, n_total - k)
+            t_a = lo + k / self.fs
+            t_mid = frozen if frozen is not None else min(t_a + 0.5 * m / self.fs, t1)
+            kp = float(np.interp(t_mid, schedule.time, schedule.kp))
+            kd = float(np.interp(t_mid, schedule.time, schedule.kd))
+            nf_row = schedule.notch_frequency
+            nf = None if np.all(np.isnan(nf_row)) else float(np.interp(t_mid, schedule.time, nf_row))
+            fp = self.flight_point(t_mid)
+            point, names, _ = self._loop(fp, (kp, kd), nf)
+            with PlantGuard("thrust", fp.state.thrust):
+                ol = _core.loop_open_loop(point.config, point.airframe, point.notch_frequency)
+            a, b, c, d = (np.asarray(v, dtype=float) for v in (ol.a, ol.b, ol.c, ol.d))
+            b = b.reshape(a.shape[0], -1)
+            c = c.reshape(-1, a.shape[0])
+            d = d.reshape(c.shape[0], b.shape[1])
+            mcl = a - b @ np.linalg.solve(np.eye(d.shape[0]) + d, c)  # Eq. 12.6: u = −y
+            n_act = ol.plant_states - point.airframe.n_states
+            labels = _state_labels(names, n_act, a.shape[0], ol.plant_states)
+            if x is None:
+                x = np.zeros(a.shape[0])
+                x[labels.index("theta")] = th0
+            else:
+                x = _carry(x, prev_names, labels)  # type: ignore[arg-type]
+            prev_names = labels
+            c_th = np.zeros(a.shape[0])
+            c_th[labels.index("theta")] = 1.0
+            c_att = np.zeros(a.shape[0])
+            c_att[n_act : ol.plant_states] = point.airframe.c_attitude
+            i_delta = labels.index("delta")
+            for j in range(m):
+                times.append(lo + (k + j) / self.fs)
+                theta.append(float(c_th @ x))
+                theta_t.append(float(c_att @ x))
+                delta.append(float(x[i_delta]))
+                x = mcl @ x
+            starts.append(t_a)
+            kps.append(kp)
+            kds.append(kd)
+            rho.append(float(np.max(np.abs(np.linalg.eigvals(mcl)))))
+            k += m
+        return AscentResponse(
+            time=readonly(np.array(times)),
+            theta=readonly(np.array(theta)),
+            theta_t=readonly(np.array(theta_t)),
+            delta=readonly(np.array(delta)),
+            segment_start=readonly(np.array(starts)),
+            kp=readonly(np.array(kps)),
+            kd=readonly(np.array(kds)),
+            spectral_radius=readonly(np.array(rho)),
+            fs=self.fs,
+        )
+
+    def __repr__(self) -> str:
+        return (
+            f"AscentLoop({self.ascent!r}, engine at {self.engine.x_gimbal:g} m, {len(self.slosh)} slosh "
+            f"tank(s), fs={self.fs:g} Hz, bandwidth {self.bandwidth:.3g} rad/s, {self.n_modes} modes)"
+        )
+
+
+def _mode_row(m: LoopMargins, j: int) -> tuple[str, float, bool]:
+    if j >= m.n_modes or not math.isfinite(m.peak_gain_db[0, j]):
+        return "", math.nan, False
+    return (
+        "phase" if m.phase_stabilised[0, j] else "gain",
+        float(m.mode_margin[0, j]),
+        bool(m.mode_meets_criterion[0, j]),
+    )
+
+
+def _state_labels(plant_names: list[str], n_act: int, n: int, n_plant: int) -> list[str]:
+    """Names of the closed loop's states: actuator, the flight plant's, then the loop's own
+    (filters, controller, delay) by position."""
+    act = ["delta", "delta_rate"][:n_act]
+    own = [f"loop{i}" for i in range(n - n_plant)]
+    names = [nm for nm in plant_names if nm not in ("delta", "delta_rate")]
+    return act + names + own
+
+
+def _carry(x: np.ndarray, old: list[str], new: list[str]) -> np.ndarray:
+    """Eq. 12.7: the state carried to the next segment by name (a slosh mode that appears starts
+    at rest; one that leaves is dropped)."""
+    idx = {nm: i for i, nm in enumerate(old)}
+    out = np.zeros(len(new))
+    for i, nm in enumerate(new):
+        if nm in idx:
+            out[i] = x[idx[nm]]
+    return out
+
+
+def example_ascent_loop(n_points: int = 7, **loop) -> AscentLoop:
+    """The paper's 20 m vehicle flying :func:`flexlv.ascent.example_ascent_table` (12 t of
+    propellant burnt in 150 s), with a massless engine gimballed at the tail, no slosh, the
+    reference area ``π (L/12)²/4`` of the table; extra keyword arguments go to :class:`AscentLoop`."""
+    from flexlv.ascent import example_ascent_table
+
+    asc = example_ascent_table(n_points=n_points)
+    L = asc.structure.length
+    loop.setdefault("engine", Engine(x_gimbal=L))
+    loop.setdefault("reference_area", math.pi * (L / 12.0) ** 2 / 4.0)
+    return AscentLoop(asc, **loop)
+
+
+#: The first-stage tanks of :func:`example_launcher_ascent` (m from the nose, kg): oxygen and
+#: kerosene at a mixture ratio of 1.85 by mass, and the second stage's tank, full in this burn.
+LAUNCHER_TANKS = (
+    Tank("stage1_lox", 27.0, 52.0, 225_000.0),
+    Tank("stage1_fuel", 53.5, 67.0, 121_500.0),
+    Tank("stage2", 10.0, 24.0, 72_800.0),
+)
+
+
+def example_launcher_ascent(n_points: int = 7, **loop) -> AscentLoop:
+    """The 70 m two-stage launcher of :func:`flexlv.flight.example_launcher` along its first-stage
+    burn (order-of-magnitude data, not those of one vehicle).
+
+    ==========================  ================================================================
+    structure at lift-off       that of :func:`flexlv.flight.example_launcher` (560 t with the
+                                9 t engine as a point mass at 69.3 m)
+    tanks                       :data:`LAUNCHER_TANKS`: stage 1 oxygen 225 t (27-52 m) and
+                                kerosene 121.5 t (53.5-67 m), emptied in 150 s; stage 2 72.8 t
+                                (10-24 m), full
+    ascent                      :func:`flexlv.ascent.example_ascent_table`: thrust-to-weight 1.4
+                                rising 10 % over the burn, gravity turn through the ISA
+                                atmosphere, diameter 3.7 m; max-q of some 30 kPa near Mach 1.3
+    engine                      thrust through the gimbal at 68.3 m
+    slosh                       stage 1 oxygen: 5.3 % of the liquid left, pendulum 0.9 m hinged
+                                0.3 m ahead of the surface; stage 2: 4.1 %, 0.8 m; 1 % damping
+    actuator                    second order, 8 Hz, ζ = 0.7, 0.35 rad/s, 0.12 rad
+    sensors                     attitude and rate at 8.5 m (the stage-2 equipment bay)
+    ==========================  ================================================================
+
+    Extra keyword arguments go to :class:`AscentLoop` (``filters``, ``controller``, ``fs`` ...).
+    """
+    from flexlv.ascent import example_ascent_table
+    from flexlv.flight.launcher import example_launcher
+
+    lv = example_launcher()
+    asc = example_ascent_table(
+        lv.vehicle,
+        list(LAUNCHER_TANKS),
+        burn_time=150.0,
+        thrust_to_weight=1.4,
+        diameter=3.7,
+        n_points=n_points,
+        burning=["stage1_lox", "stage1_fuel"],
+    )
+    loop.setdefault("engine", Engine(x_gimbal=lv.engine.x_gimbal))
+    loop.setdefault("reference_area", math.pi * 3.7**2 / 4.0)
+    loop.setdefault(
+        "slosh",
+        (
+            SloshTank("stage1_lox", 0.053, 0.9, hinge_offset=0.3, damping=0.01),
+            SloshTank("stage2", 0.041, 0.8, hinge_offset=0.3, damping=0.01),
+        ),
+    )
+    loop.setdefault("sensors", lv.sensors)
+    loop.setdefault(
+        "actuator", SecondOrderActuator(8.0, 0.7, rate_limit=0.35, deflection_limit=0.12)
+    )
+    return AscentLoop(asc, **loop)
