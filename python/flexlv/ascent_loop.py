@@ -52,7 +52,9 @@ from flexlv.control.parts import (
     BandwidthDesign,
     FilterChain,
     FromVehicle,
+    Notch,
     PDController,
+    Rolloff,
     SecondOrderActuator,
 )
 from flexlv.control.pitch import RigidPitch
@@ -62,6 +64,9 @@ from flexlv.flight.parts import Actuator as PlantActuator
 from flexlv.flight.parts import Aerodynamics, Engine, Sensor, SloshMode
 
 __all__ = [
+    "LAUNCHER_CONTROLLER",
+    "LAUNCHER_FILTERS",
+    "LAUNCHER_TANKS",
     "AscentLoop",
     "AscentMargins",
     "AscentResponse",
@@ -109,7 +114,12 @@ class SloshTank:
             self,
             "mass_fraction",
             as_finite_float(
-                "SloshTank.mass_fraction", self.mass_fraction, 0.0, 1.0, "0 < mass_fraction <= 1", open_lo=True
+                "SloshTank.mass_fraction",
+                self.mass_fraction,
+                0.0,
+                1.0,
+                "0 < mass_fraction <= 1",
+                open_lo=True,
             ),
         )
         object.__setattr__(
@@ -120,10 +130,14 @@ class SloshTank:
         object.__setattr__(
             self,
             "hinge_offset",
-            as_finite_float("SloshTank.hinge_offset", self.hinge_offset, 0.0, 1e3, "0 <= hinge_offset <= 1e3 m"),
+            as_finite_float(
+                "SloshTank.hinge_offset", self.hinge_offset, 0.0, 1e3, "0 <= hinge_offset <= 1e3 m"
+            ),
         )
         object.__setattr__(
-            self, "damping", as_finite_float("SloshTank.damping", self.damping, 0.0, 10.0, "0 <= damping <= 10")
+            self,
+            "damping",
+            as_finite_float("SloshTank.damping", self.damping, 0.0, 10.0, "0 <= damping <= 10"),
         )
 
     def mode(self, tank: Tank, propellant: float) -> SloshMode | None:
@@ -285,8 +299,12 @@ def _without_drift(a, b, c, names: list[str], drift: str, kind: str):
     v = np.zeros(n)
     v[[iz, *rel]] = 1.0
     scale = max(float(np.max(np.abs(a))), 1.0)
-    if not (np.max(np.abs(a @ v)) <= 1e-9 * scale and np.max(np.abs(c @ v)) <= 1e-12 * max(np.max(np.abs(c)), 1.0)):
-        raise RuntimeError(f"the flight plant's {drift} translation is not free; the reduction of Eq. 12.8 does not apply")
+    if not (
+        np.max(np.abs(a @ v)) <= 1e-9 * scale and np.max(np.abs(c @ v)) <= 1e-12 * max(np.max(np.abs(c)), 1.0)
+    ):
+        raise RuntimeError(
+            f"the flight plant's {drift} translation is not free; the reduction of Eq. 12.8 does not apply"
+        )
     keep = [i for i in range(n) if i != iz]
     t = np.eye(n)[:, keep]
     w = np.eye(n)[keep, :]
@@ -596,7 +614,9 @@ class AscentLoop:
                 f"engine.x_gimbal = {engine.x_gimbal:g} m; allowed: <= L = {ascent.structure.length:g} m"
             )
         if not isinstance(actuator, (Actuator, SecondOrderActuator)):
-            raise TypeError(f"actuator must be an Actuator or SecondOrderActuator, got {type(actuator).__name__}")
+            raise TypeError(
+                f"actuator must be an Actuator or SecondOrderActuator, got {type(actuator).__name__}"
+            )
         if not isinstance(controller, BandwidthDesign):
             raise TypeError(f"controller must be a BandwidthDesign, got {type(controller).__name__}")
         if not isinstance(filters, FilterChain):
@@ -712,7 +732,11 @@ class AscentLoop:
         if notch_frequency is None:
             return None
         return as_finite_float(
-            "notch_frequency", notch_frequency, 0.0, self.fs / 2, f"0 < notch_frequency < {self.fs / 2:g} Hz",
+            "notch_frequency",
+            notch_frequency,
+            0.0,
+            self.fs / 2,
+            f"0 < notch_frequency < {self.fs / 2:g} Hz",
             open_lo=True,
         )
 
@@ -817,7 +841,11 @@ class AscentLoop:
         if not isinstance(schedule, AscentMargins):
             raise TypeError(f"schedule must be the AscentMargins of this loop, got {type(schedule).__name__}")
         t0, t1 = float(self.ascent.time[0]), float(self.ascent.time[-1])
-        lo = t0 if t_start is None else as_finite_float("t_start", t_start, t0, t1, f"{t0:g} <= t_start <= {t1:g} s")
+        lo = (
+            t0
+            if t_start is None
+            else as_finite_float("t_start", t_start, t0, t1, f"{t0:g} <= t_start <= {t1:g} s")
+        )
         hi = t1 if t_end is None else as_finite_float("t_end", t_end, lo, t1, f"{lo:g} < t_end <= {t1:g} s")
         if not hi > lo:
             raise ValueError(f"t_end = {hi:g} s; allowed: t_end > t_start = {lo:g} s")
@@ -944,6 +972,13 @@ LAUNCHER_TANKS = (
 )
 
 
+#: The bending-filter design that passes the margin criteria along :func:`example_launcher_ascent`
+#: (docs/launcher.md): the rigid bandwidth 0.42 rad/s at ζ = 0.8, a roll-off at 0.4 Hz (ζ = 0.5)
+#: and a notch 0.5 Hz wide scheduled on the first bending mode (``margins("bending1")``).
+LAUNCHER_CONTROLLER = BandwidthDesign(0.42, 0.8)
+LAUNCHER_FILTERS = FilterChain(rolloff=Rolloff(0.4, 0.5), notch=Notch(bandwidth=0.5))
+
+
 def example_launcher_ascent(n_points: int = 7, **loop) -> AscentLoop:
     """The 70 m two-stage launcher of :func:`flexlv.flight.example_launcher` along its first-stage
     burn (order-of-magnitude data, not those of one vehicle).
@@ -989,7 +1024,5 @@ def example_launcher_ascent(n_points: int = 7, **loop) -> AscentLoop:
         ),
     )
     loop.setdefault("sensors", lv.sensors)
-    loop.setdefault(
-        "actuator", SecondOrderActuator(8.0, 0.7, rate_limit=0.35, deflection_limit=0.12)
-    )
+    loop.setdefault("actuator", SecondOrderActuator(8.0, 0.7, rate_limit=0.35, deflection_limit=0.12))
     return AscentLoop(asc, **loop)

@@ -11,6 +11,8 @@ import pytest
 import flexlv
 from flexlv import _core
 from flexlv.ascent_loop import (
+    LAUNCHER_CONTROLLER,
+    LAUNCHER_FILTERS,
     AscentLoop,
     SloshTank,
     example_ascent_loop,
@@ -136,15 +138,18 @@ def test_frozen_schedule_equals_the_frozen_time_simulation():
     """With every segment at one time (plant and gains), the segmented loop is the core's
     sampled simulation of that frozen time (no actuator limits reached: linear)."""
     act = SecondOrderActuator(8.0, 0.7, rate_limit=math.inf, deflection_limit=math.inf)
-    al = example_launcher_ascent(n_points=3, actuator=act)
-    sched = al.margins()
+    al = example_launcher_ascent(
+        n_points=3, actuator=act, controller=LAUNCHER_CONTROLLER, filters=LAUNCHER_FILTERS
+    )
+    sched = al.margins("bending1")
+    assert np.all(sched.stable)
     t = float(al.ascent.time[1])
     r = al.simulate(sched, t, t + 3.0, segment=0.7, initial_attitude=0.01, frozen=t)
     assert r.kp.tolist() == pytest.approx([sched.kp[1]] * len(r.kp), rel=1e-12)
-    op = al.operating_point(t)
+    op = al.operating_point(t, float(sched.notch_frequency[1]))
     n = r.time.size
-    init = np.zeros(op.airframe.n_states)
-    init[list(al.flight_point(t).plant(al.n_modes, al.damping).state_labels).index("theta")] = 0.01
+    init = 0.01 * np.asarray(op.airframe.c_theta)  # the rigid attitude alone
+    assert np.count_nonzero(init) == 1
     run = _core.loop_simulate(op.config, op.airframe, n / al.fs, np.zeros(n), init)
     np.testing.assert_allclose(r.theta, run.theta[:n], rtol=0, atol=1e-9 * 0.01)
     np.testing.assert_allclose(r.theta_t, run.theta_t[:n], rtol=0, atol=1e-9 * 0.01)
@@ -173,5 +178,21 @@ def test_errors_name_the_parameter(launcher):
         SloshTank("stage2", 1.5, 1.0)
     with pytest.raises(TypeError, match="ascent must be"):
         AscentLoop("table", engine=launcher.engine, reference_area=10.0)
+    with pytest.raises(ValueError, match="notch_frequency = 'bending9'; allowed: None, a frequency"):
+        launcher.margins("bending9")
     with pytest.raises(ValueError, match="notch_frequency = 'middle'"):
         launcher.margins("middle")
+
+
+def test_the_launcher_design_meets_the_criteria_along_the_ascent():
+    """The documented bending filter: every frozen time stable with the rigid, bending and slosh
+    criteria met; without it the first bending mode destabilises the loop."""
+    plain = example_launcher_ascent(n_points=4).margins()
+    assert not np.any(plain.stable)
+    designed = example_launcher_ascent(
+        n_points=4, controller=LAUNCHER_CONTROLLER, filters=LAUNCHER_FILTERS
+    ).margins("bending1")
+    assert np.all(designed.meets_criteria), designed.table()
+    np.testing.assert_allclose(
+        designed.notch_frequency, [m.mode_frequency_hz[0, 0] for m in designed.margins], rtol=1e-12
+    )
