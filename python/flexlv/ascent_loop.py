@@ -76,6 +76,8 @@ __all__ = [
     "example_launcher_ascent",
 ]
 
+# the default parts (frozen: shared by every loop)
+_ACTUATOR, _DESIGN, _FILTERS = Actuator(), BandwidthDesign(), FilterChain()
 _BENDING = re.compile(r"bending([0-9]+)")
 #: A tank whose slosh mass falls below this fraction of its slosh mass when full has no slosh
 #: mode (an empty tank; Eq. 12.2).
@@ -592,9 +594,9 @@ class AscentLoop:
         reference_area: float,
         slosh: Sequence[SloshTank] = (),
         sensors: Sequence[Sensor] | None = None,
-        actuator: Actuator | SecondOrderActuator = Actuator(),
-        controller: BandwidthDesign = BandwidthDesign(),
-        filters: FilterChain = FilterChain(),
+        actuator: Actuator | SecondOrderActuator = _ACTUATOR,
+        controller: BandwidthDesign = _DESIGN,
+        filters: FilterChain = _FILTERS,
         fs: float | FromVehicle = FROM_VEHICLE,
         n_modes: int = 4,
         damping: float = 0.005,
@@ -637,9 +639,9 @@ class AscentLoop:
         self.slosh = tuple(slosh)
         x_imu = ascent.structure.x_imu
         se = (Sensor("attitude", x_imu), Sensor("rate", x_imu)) if sensors is None else tuple(sensors)
-        for i, s in enumerate(se):
-            if not isinstance(s, Sensor):
-                raise TypeError(f"sensors[{i}] must be a flexlv.flight.Sensor, got {type(s).__name__}")
+        for i, sensor in enumerate(se):
+            if not isinstance(sensor, Sensor):
+                raise TypeError(f"sensors[{i}] must be a flexlv.flight.Sensor, got {type(sensor).__name__}")
         if {s.kind for s in se} != {"attitude", "rate"}:
             raise ValueError("sensors: the ascent loop needs an attitude and a rate sensor")
         self.sensors = se
@@ -761,14 +763,14 @@ class AscentLoop:
         s_ok = np.zeros((n, ns), dtype=bool)
         for i, fp in enumerate(pts):
             if isinstance(notch_frequency, str):
-                k = _BENDING.fullmatch(notch_frequency)
-                if k is None or not 1 <= int(k.group(1)) <= nb:
+                hit = _BENDING.fullmatch(notch_frequency)
+                if hit is None or not 1 <= int(hit.group(1)) <= nb:
                     raise ValueError(
                         f"notch_frequency = {notch_frequency!r}; allowed: None, a frequency in Hz or "
                         f"'bending1' ... 'bending{nb}'"
                     )
                 probe, _, _ = self._loop(fp, None, None)
-                nf = self._notch(probe.airframe.modes[int(k.group(1)) - 1][0])
+                nf = self._notch(probe.airframe.modes[int(hit.group(1)) - 1][0])
             else:
                 nf = self._notch(notch_frequency)
             point, _, g = self._loop(fp, None, nf)
@@ -855,7 +857,10 @@ class AscentLoop:
             frozen = as_finite_float("frozen", frozen, t0, t1, f"{t0:g} <= frozen <= {t1:g} s")
         n_total = int(round((hi - lo) * self.fs))
         per = max(int(round(seg * self.fs)), 1)
-        times, theta, theta_t, delta = [], [], [], []
+        times: list[np.ndarray] = []
+        theta: list[np.ndarray] = []
+        theta_t: list[np.ndarray] = []
+        delta: list[np.ndarray] = []
         starts, kps, kds, rho = [], [], [], []
         x = None
         prev_names: list[str] | None = None
@@ -890,22 +895,24 @@ class AscentLoop:
             c_att = np.zeros(a.shape[0])
             c_att[n_act : ol.plant_states] = point.airframe.c_attitude
             i_delta = labels.index("delta")
+            xs = np.empty((m, x.size))
             for j in range(m):
-                times.append(lo + (k + j) / self.fs)
-                theta.append(float(c_th @ x))
-                theta_t.append(float(c_att @ x))
-                delta.append(float(x[i_delta]))
+                xs[j] = x
                 x = mcl @ x
+            times.append(lo + (k + np.arange(m)) / self.fs)
+            theta.append(xs @ c_th)
+            theta_t.append(xs @ c_att)
+            delta.append(xs[:, i_delta])
             starts.append(t_a)
             kps.append(kp)
             kds.append(kd)
             rho.append(float(np.max(np.abs(np.linalg.eigvals(mcl)))))
             k += m
         return AscentResponse(
-            time=readonly(np.array(times)),
-            theta=readonly(np.array(theta)),
-            theta_t=readonly(np.array(theta_t)),
-            delta=readonly(np.array(delta)),
+            time=readonly(np.concatenate(times)),
+            theta=readonly(np.concatenate(theta)),
+            theta_t=readonly(np.concatenate(theta_t)),
+            delta=readonly(np.concatenate(delta)),
             segment_start=readonly(np.array(starts)),
             kp=readonly(np.array(kps)),
             kd=readonly(np.array(kds)),
