@@ -95,6 +95,7 @@ def _write_api_reference() -> None:
         "control": "Control",
         "dispersions": "Dispersions",
         "ascent": "Ascent",
+        "ascent_loop": "Margins along the ascent",
         "flight": "Flight plant",
         "oracle": "Independent oracle",
     }

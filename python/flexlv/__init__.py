@@ -101,6 +101,9 @@ _LAZY: dict[str, str] = {
     "Sensor": "flexlv.flight",
     # ascent
     "Ascent": "flexlv.ascent",
+    "AscentLoop": "flexlv.ascent_loop",
+    "AscentMarginTable": "flexlv.ascent_loop",
+    "SloshTank": "flexlv.ascent_loop",
     # dispersions
     "dispersions": "flexlv.dispersions",
     "stable_probability": "flexlv.dispersions",
@@ -122,6 +125,7 @@ _SUBMODULES = (
     "study",
     "io",
     "ascent",
+    "ascent_loop",
     "flight",
 )
 
@@ -194,6 +198,9 @@ __all__ = [
     "Aerodynamics",
     "Sensor",
     "Ascent",
+    "AscentLoop",
+    "AscentMarginTable",
+    "SloshTank",
     "dispersions",
     "stable_probability",
     "FiniteElementBeam",
@@ -240,6 +247,7 @@ def __dir__() -> list[str]:
 
 if TYPE_CHECKING:  # the names as static type checkers and IDEs see them
     from flexlv.ascent import Ascent
+    from flexlv.ascent_loop import AscentLoop, AscentMarginTable, SloshTank
     from flexlv.control import (
         Actuator,
         AdaptiveNotch,

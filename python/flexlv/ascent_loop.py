@@ -13,7 +13,7 @@ tanks (:class:`SloshTank`), its reference area and sensors — on an :class:`fle
 3. the flight plant of §9 is the loop's airframe (Eq. 6.21); the PD gains are designed on the
    rigid model of that point (Eq. 12.4), so they are scheduled with the flight condition;
 4. the loop's margins (rigid gain and phase, each bending mode gain- or phase-stabilised, each
-   slosh mode likewise) are those of the core on that open loop (:class:`AscentMargins`).
+   slosh mode likewise) are those of the core on that open loop (:class:`AscentMarginTable`).
 
 :meth:`AscentLoop.simulate` runs the sampled loop over the ascent with the gains interpolated
 between the frozen times (Eq. 12.5-12.7, :class:`AscentResponse`).
@@ -68,7 +68,7 @@ __all__ = [
     "LAUNCHER_FILTERS",
     "LAUNCHER_TANKS",
     "AscentLoop",
-    "AscentMargins",
+    "AscentMarginTable",
     "AscentResponse",
     "FlightPoint",
     "SloshTank",
@@ -316,7 +316,7 @@ def _without_drift(a, b, c, names: list[str], drift: str, kind: str):
 
 
 @dataclass(frozen=True)
-class AscentMargins:
+class AscentMarginTable:
     """Margins at every frozen time of an ascent, labelled by time and mode.
 
     Arrays of length ``n`` (times) or ``(n, n_bending)`` / ``(n, n_slosh)``.
@@ -742,7 +742,7 @@ class AscentLoop:
             open_lo=True,
         )
 
-    def margins(self, notch_frequency=None, *, criteria=None) -> AscentMargins:
+    def margins(self, notch_frequency=None, *, criteria=None) -> AscentMarginTable:
         """The margins at every frozen time of the table (Eq. 12.4).
 
         ``notch_frequency``: None (no notch), a frequency [Hz] for a fixed notch at every time,
@@ -788,7 +788,7 @@ class AscentLoop:
                     s_st[i, k], s_m[i, k], s_ok[i, k] = _mode_row(m, j)
                     j += 1
         st = self.ascent
-        return AscentMargins(
+        return AscentMarginTable(
             time=readonly(st.time.copy()),
             thrust=readonly(st.thrust.copy()),
             mass=readonly(np.array([fp.vehicle.mass + sum(s.mass for s in fp.slosh if s) for fp in pts])),
@@ -820,7 +820,7 @@ class AscentLoop:
     # -- the time-varying simulation -------------------------------------------------------------
     def simulate(
         self,
-        schedule: AscentMargins,
+        schedule: AscentMarginTable,
         t_start: float | None = None,
         t_end: float | None = None,
         *,
@@ -840,8 +840,10 @@ class AscentLoop:
         ``frozen`` [s]: every segment takes the plant and gains of that one time (the frozen-time
         simulation, for checking).
         """
-        if not isinstance(schedule, AscentMargins):
-            raise TypeError(f"schedule must be the AscentMargins of this loop, got {type(schedule).__name__}")
+        if not isinstance(schedule, AscentMarginTable):
+            raise TypeError(
+                f"schedule must be the AscentMarginTable of this loop, got {type(schedule).__name__}"
+            )
         t0, t1 = float(self.ascent.time[0]), float(self.ascent.time[-1])
         lo = (
             t0

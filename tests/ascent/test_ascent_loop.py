@@ -196,3 +196,29 @@ def test_the_launcher_design_meets_the_criteria_along_the_ascent():
     np.testing.assert_allclose(
         designed.notch_frequency, [m.mode_frequency_hz[0, 0] for m in designed.margins], rtol=1e-12
     )
+
+
+def test_the_launcher_page_quotes_the_margins():
+    """docs/launcher.md's table of the designed loop is the one the code computes."""
+    from pathlib import Path
+
+    page = (Path(__file__).resolve().parents[2] / "docs" / "launcher.md").read_text(encoding="utf-8")
+    m = example_launcher_ascent(n_points=7, controller=LAUNCHER_CONTROLLER, filters=LAUNCHER_FILTERS).margins(
+        "bending1"
+    )
+    assert np.all(m.meets_criteria)
+    for r in m.table():
+        lox = "—" if r["slosh_stage1_lox_stabilisation"] == "" else f"{r['slosh_stage1_lox_margin']:.1f}"
+        cells = [
+            f"{r['time']:.0f}",
+            f"{r['bending_frequency']:.3f}",
+            f"{r['kp']:.3f}",
+            f"{r['phase_margin_deg']:.1f}",
+            f"{r['bending_margin']:.1f}",
+            f"{r['bending_margin_2']:.1f}",
+            lox,
+            f"{r['slosh_stage2_margin']:.1f}",
+        ]
+        row = next(line for line in page.splitlines() if line.startswith(f"| {cells[0]} | "))
+        got = [c.strip() for c in row.strip("|").split("|")]
+        assert [got[0], got[4], got[7], got[9], got[11], got[12], got[13], got[14]] == cells, row
