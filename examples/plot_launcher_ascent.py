@@ -2,7 +2,7 @@
 Margins of a two-stage launcher along its ascent
 ================================================
 
-A 70 m, 560 t two-stage launcher of public order-of-magnitude data
+A 70 m, 545 t two-stage launcher of public order-of-magnitude data
 (:func:`flexlv.ascent_loop.example_launcher_ascent`): a gimballed engine, two slosh tanks (the
 first stage's oxygen, draining, and the second stage's, full), the aerodynamics of an ISA gravity
 turn with max-q near Mach 1.3, and the first-stage burn as an ascent table on which 347 t of
@@ -14,8 +14,7 @@ on its rigid model, and the margins of the sampled loop evaluated (docs/theory.m
 import matplotlib.pyplot as plt
 import numpy as np
 
-import flexlv
-from flexlv.ascent_loop import example_launcher_ascent
+from flexlv.ascent_loop import LAUNCHER_CONTROLLER, LAUNCHER_FILTERS, example_launcher_ascent
 
 loop = example_launcher_ascent(n_points=7)
 print(loop)
@@ -41,14 +40,11 @@ plt.show()
 # %%
 # A bending filter that passes the criteria
 # -----------------------------------------
-# A roll-off at 0.6 Hz and a notch scheduled on each time's first bending frequency
-# (``notch_frequency="bending1"``): the first mode gain-stabilised at every time, the rigid
-# margins kept.
-filters = flexlv.control.parts.FilterChain(
-    rolloff=flexlv.control.parts.Rolloff(0.6, 0.7),
-    notch=flexlv.control.parts.Notch(bandwidth=0.5),
-)
-designed = example_launcher_ascent(n_points=7, filters=filters)
+# The rigid bandwidth lowered to 0.42 rad/s, a roll-off at 0.4 Hz and a notch scheduled on each
+# time's first bending frequency (``notch_frequency="bending1"``): every bending and slosh mode
+# gain-stabilised by at least 6 dB at every time, the rigid margins kept (the page "Launcher"
+# discusses the table).
+designed = example_launcher_ascent(n_points=7, controller=LAUNCHER_CONTROLLER, filters=LAUNCHER_FILTERS)
 m = designed.margins("bending1")
 print("criteria met at every time:", bool(np.all(m.meets_criteria)))
 m.plot()

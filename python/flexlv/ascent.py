@@ -601,6 +601,7 @@ class Ascent:
     def table(self, n_modes: int = 1) -> list[dict]:
         """One row per frozen time: the columns, the mass and ``bending_frequency`` (Hz, the
         first; ``bending_frequency_2``... with ``n_modes`` > 1)."""
+        n_modes = as_int("n_modes", n_modes, 1, 100)
         f = self.bending_frequencies(n_modes)
         m = self.mass()
         rows = []

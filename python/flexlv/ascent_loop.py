@@ -43,7 +43,7 @@ import numpy as np
 
 from flexlv import _core
 from flexlv._validate import as_finite_float, as_int
-from flexlv.ascent import Ascent, AscentState, Tank
+from flexlv.ascent import Ascent, AscentState, Tank, vehicle_with_propellant
 from flexlv.control.margins import LoopMargins, criteria_or_default
 from flexlv.control.operating_point import OperatingPoint, PlantGuard
 from flexlv.control.parts import (
@@ -159,7 +159,10 @@ class FlightPoint:
     Attributes
     ----------
     state : AscentState
-        The row of the ascent (time, vehicle with the propellant left, flight condition).
+        The row of the ascent (time, propellant left, flight condition).
+    vehicle : Vehicle
+        The structure with the propellant that moves with the walls: in a sloshing tank the
+        liquid left less its slosh mass (Eq. 12.2), which hangs on its pendulum.
     engine : Engine
     slosh : tuple of (SloshMode or None)
         One per :class:`SloshTank`, None for an empty tank.
@@ -171,6 +174,7 @@ class FlightPoint:
     """
 
     state: AscentState
+    vehicle: Vehicle
     engine: Engine
     slosh: tuple
     aero: Aerodynamics | None
@@ -180,10 +184,6 @@ class FlightPoint:
     @property
     def time(self) -> float:
         return self.state.time
-
-    @property
-    def vehicle(self) -> Vehicle:
-        return self.state.vehicle
 
     @property
     def slosh_frequency(self) -> np.ndarray:
@@ -333,8 +333,9 @@ class AscentMarginTable:
         Rigid margins (see :class:`flexlv.control.margins.LoopMargins`).
     rigid_meets_criteria : ndarray of bool
     bending_frequency : ndarray (n, n_bending)
-        Natural frequencies of the vehicle of each time (no thrust), Hz — those of
-        :meth:`flexlv.ascent.Ascent.table`.
+        Natural frequencies (no thrust) of the vehicle of each time, Hz: the structure with the
+        propellant that moves with the walls (:attr:`FlightPoint.vehicle`); without slosh those
+        of :meth:`flexlv.ascent.Ascent.table`.
     bending_stabilisation : ndarray of str (n, n_bending)
         ``"gain"`` or ``"phase"`` (``""``: not assessed, the mode aliases into the rigid band).
     bending_margin : ndarray (n, n_bending)
@@ -665,7 +666,19 @@ class AscentLoop:
     def _point(self, state: AscentState) -> FlightPoint:
         tanks = {tk.name: tk for tk in self.ascent.tanks}
         slosh = tuple(s.mode(tanks[s.tank], state.propellant[s.tank]) for s in self.slosh)
-        mass = state.vehicle.mass + sum(s.mass for s in slosh if s is not None)
+        vehicle = state.vehicle
+        if any(s is not None for s in slosh):  # Eq. 12.2: the slosh mass leaves the walls
+            fixed = dict(state.propellant)
+            for spec, mode in zip(self.slosh, slosh):
+                if mode is not None:
+                    fixed[spec.tank] -= mode.mass
+            vehicle = vehicle_with_propellant(
+                self.ascent.structure,
+                self.ascent.tanks,
+                [fixed[tk.name] for tk in self.ascent.tanks],
+                self.ascent.distribution,
+            )
+        mass = vehicle.mass + sum(s.mass for s in slosh if s is not None)
         q = state.dynamic_pressure
         aero = None
         if q > 0.0:
@@ -678,7 +691,7 @@ class AscentLoop:
                 axial_coefficient=state.drag / (q * self.reference_area),
             )
         accel = (state.thrust - state.drag) / mass
-        return FlightPoint(state, self.engine, slosh, aero, self.sensors, float(accel))
+        return FlightPoint(state, vehicle, self.engine, slosh, aero, self.sensors, float(accel))
 
     def points(self) -> tuple[FlightPoint, ...]:
         """The flight parts of every row of the table."""
@@ -804,7 +817,9 @@ class AscentLoop:
             delay_margin_s=readonly(np.array([m.delay_margin_s[0] for m in rows])),
             crossover_hz=readonly(np.array([m.crossover_hz[0] for m in rows])),
             rigid_meets_criteria=readonly(np.array([bool(m.rigid_meets_criteria[0]) for m in rows])),
-            bending_frequency=readonly(st.bending_frequencies(nb)),
+            bending_frequency=readonly(
+                np.array([fp.vehicle.natural_frequencies(nb) for fp in pts]) / (2 * math.pi)
+            ),
             bending_stabilisation=readonly(b_st.astype(str)),
             bending_margin=readonly(b_m),
             bending_meets_criterion=readonly(b_ok),
@@ -993,8 +1008,9 @@ def example_launcher_ascent(n_points: int = 7, **loop) -> AscentLoop:
     burn (order-of-magnitude data, not those of one vehicle).
 
     ==========================  ================================================================
-    structure at lift-off       that of :func:`flexlv.flight.example_launcher` (560 t with the
-                                9 t engine as a point mass at 69.3 m)
+    structure at lift-off       that of :func:`flexlv.flight.example_launcher` (544.6 t with
+                                the 9 t engine as a point mass at 69.3 m; the slosh masses are
+                                part of the propellant)
     tanks                       :data:`LAUNCHER_TANKS`: stage 1 oxygen 225 t (27-52 m) and
                                 kerosene 121.5 t (53.5-67 m), emptied in 150 s; stage 2 72.8 t
                                 (10-24 m), full
