@@ -44,7 +44,7 @@ plt.show()
 # Along an example ascent (an illustrative first-stage profile: thrust, mass and dynamic
 # pressure at frozen times), the margins point by point.
 ascent = flexlv.control.ascent_margins(
-    flexlv.control.example_ascent(loop.vehicle, n_points=5), vehicle=loop.vehicle
+    flexlv.control.example_ascent_points(loop.vehicle, n_points=5), vehicle=loop.vehicle
 )
 for row in ascent.table():
     print(

@@ -251,6 +251,12 @@ def test_margin_criteria(name, v):
 
 @given(v=bad_counts())
 def test_example_ascent(v):
-    from flexlv.control.ascent import example_ascent
+    from flexlv.control.ascent import example_ascent_points
 
-    call("example_ascent", lambda **kw: [p.thrust for p in example_ascent(VEHICLE, **kw)], "n_points", {}, v)
+    call(
+        "example_ascent_points",
+        lambda **kw: [p.thrust for p in example_ascent_points(VEHICLE, **kw)],
+        "n_points",
+        {},
+        v,
+    )

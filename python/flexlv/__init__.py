@@ -94,6 +94,7 @@ _LAZY: dict[str, str] = {
     "AscentMargins": "flexlv.control",
     "ascent_margins": "flexlv.control",
     "example_ascent": "flexlv.control",
+    "example_ascent_points": "flexlv.control",
     # flight
     "Engine": "flexlv.flight",
     "SloshMode": "flexlv.flight",
@@ -193,6 +194,7 @@ __all__ = [
     "AscentMargins",
     "ascent_margins",
     "example_ascent",
+    "example_ascent_points",
     "Engine",
     "SloshMode",
     "Aerodynamics",
@@ -274,6 +276,7 @@ if TYPE_CHECKING:  # the names as static type checkers and IDEs see them
         TailForce,
         ascent_margins,
         example_ascent,
+        example_ascent_points,
         notch_coefficients,
     )
     from flexlv.dispersions import dispersions, stable_probability

@@ -974,13 +974,14 @@ def _carry(x: np.ndarray, old: list[str], new: list[str]) -> np.ndarray:
     return out
 
 
-def example_ascent_loop(n_points: int = 7, **loop) -> AscentLoop:
-    """The paper's 20 m vehicle flying :func:`flexlv.ascent.example_ascent_table` (12 t of
-    propellant burnt in 150 s), with a massless engine gimballed at the tail, no slosh, the
-    reference area ``π (L/12)²/4`` of the table; extra keyword arguments go to :class:`AscentLoop`."""
+def example_ascent_loop(vehicle=None, tanks=None, *, n_points: int = 7, **loop) -> AscentLoop:
+    """An example ascent loop: :func:`flexlv.ascent.example_ascent_table` of ``vehicle`` (default
+    the paper's 20 m vehicle with 12 t of propellant burnt in 150 s; another vehicle needs its
+    ``tanks``), with a massless engine gimballed at the tail, no slosh and the table's reference
+    area ``π (L/12)²/4``; extra keyword arguments go to :class:`AscentLoop`."""
     from flexlv.ascent import example_ascent_table
 
-    asc = example_ascent_table(n_points=n_points)
+    asc = example_ascent_table(vehicle, tanks, n_points=n_points)
     L = asc.structure.length
     loop.setdefault("engine", Engine(x_gimbal=L))
     loop.setdefault("reference_area", math.pi * (L / 12.0) ** 2 / 4.0)

@@ -58,6 +58,15 @@ def test_first_bending_frequency_rises_as_the_propellant_leaves(paper, paper_mar
     assert ds.sizes["time"] == 4
 
 
+def test_example_ascent_is_the_margins_table():
+    m = flexlv.example_ascent(n_points=3)
+    assert isinstance(m, flexlv.AscentMarginTable)
+    assert np.all(np.diff(m.bending_frequency[:, 0]) > 0)
+    assert np.all(m.stable)
+    with pytest.raises(TypeError, match="tanks: give the tanks"):
+        flexlv.example_ascent(flexlv.flight.example_launcher().vehicle)
+
+
 def test_gains_follow_the_flight_condition(paper_margins):
     """kp = (ωn² + Mα)/b1 with b1 = T l_g/I: the gain moves with the rigid model of each time."""
     m = paper_margins

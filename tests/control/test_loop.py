@@ -244,9 +244,9 @@ def test_a_wrong_type_is_a_type_error_naming_it():
     with pytest.raises(TypeError, match="kp"):
         flexlv.PDController(kp="1", kd=1.0)
     with pytest.raises(TypeError, match="vehicle"):
-        flexlv.control.ascent_margins(flexlv.control.example_ascent(n_points=2), vehicle="x")
+        flexlv.control.ascent_margins(flexlv.control.example_ascent_points(n_points=2), vehicle="x")
     with pytest.raises(TypeError, match="vehicle"):
-        flexlv.control.ascent_margins(flexlv.control.example_ascent(n_points=2))  # required
+        flexlv.control.ascent_margins(flexlv.control.example_ascent_points(n_points=2))  # required
 
 
 def test_bad_run_arguments(loop, S):

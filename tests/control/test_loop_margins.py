@@ -178,9 +178,9 @@ def test_margins_result_is_immutable_and_plots(loop, S):
 
 
 def test_example_ascent_margins_in_one_call():
-    from flexlv.control.ascent import ascent_margins, example_ascent
+    from flexlv.control.ascent import ascent_margins, example_ascent_points
 
-    pts = example_ascent(n_points=4)
+    pts = example_ascent_points(n_points=4)
     assert [p.time for p in pts] == [0.0, 20.0, 40.0, 60.0]
     v = flexlv.Vehicle.paper_example()
     # each point's Eq. 18 set is the core's flight-condition model at that point

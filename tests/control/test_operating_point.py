@@ -181,7 +181,7 @@ def test_lift_off_is_a_flight_point():
     assert loop.at(0.3 * PCR).eigenvalues().stable
     with pytest.raises(ValueError, match="dynamic_pressure"):
         flexlv.RigidPitch.representative(speed=0.0, dynamic_pressure=100.0)
-    pts = flexlv.control.example_ascent(n_points=3)
+    pts = flexlv.control.example_ascent_points(n_points=3)
     assert pts[0].speed > 0  # the example starts after lift-off; lift-off itself is accepted above
 
 
@@ -198,7 +198,9 @@ def test_plot_rejects_what_is_not_axes():
     point = LOOP.at(0.5 * PCR)
     m = point.margins()
     r = LOOP.simulate(0.5 * PCR, t_end=0.1, notch=None)
-    asc = flexlv.control.ascent_margins(flexlv.control.example_ascent(n_points=2), vehicle=LOOP.vehicle)
+    asc = flexlv.control.ascent_margins(
+        flexlv.control.example_ascent_points(n_points=2), vehicle=LOOP.vehicle
+    )
     for plot in (m.plot, r.plot, asc.plot, point.bode, point.nichols, LOOP.linear_analysis([0.0]).plot):
         with pytest.raises(TypeError, match="ax must be"):
             plot(ax="x")

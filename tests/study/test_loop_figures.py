@@ -211,11 +211,11 @@ def test_ascent_data_are_the_ascent_margins(margins):
 def test_physical_ascent_has_a_thrust_for_its_mass():
     """The ascent figure's thrust: 1.5 × the lift-off weight rising to 1.1 × that in vacuum —
     some 0.44-0.48 MN for the 30 t vehicle, not the 10 GN of a thrust set from P0cr; the rest of
-    each point is example_ascent's."""
-    from flexlv.control import example_ascent
+    each point is example_ascent_points's."""
+    from flexlv.control import example_ascent_points
 
     v = flexlv.Vehicle.paper_example()
-    pts, ref = physical_ascent(v), example_ascent(v)
+    pts, ref = physical_ascent(v), example_ascent_points(v)
     assert len(pts) == len(ref) == 7
     g = 9.80665
     assert pts[0].thrust == pytest.approx(1.5 * v.mass * g, rel=1e-12)

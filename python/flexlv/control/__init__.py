@@ -1,7 +1,13 @@
 """Control: the notch filters (fixed and adaptive), the rigid pitch channel, the parts of the
 coupled flexible pitch loop, the loop, its operating points and their margins."""
 
-from flexlv.control.ascent import AscentMargins, AscentPoint, ascent_margins, example_ascent
+from flexlv.control.ascent import (
+    AscentMargins,
+    AscentPoint,
+    ascent_margins,
+    example_ascent,
+    example_ascent_points,
+)
 from flexlv.control.loop import PitchLoop
 from flexlv.control.margins import LoopMargins, MarginCriteria
 from flexlv.control.notch import AdaptiveNotch, NotchFilter, NotchTrackingResult, notch_coefficients
@@ -49,5 +55,6 @@ __all__ = [
     "TailForce",
     "ascent_margins",
     "example_ascent",
+    "example_ascent_points",
     "notch_coefficients",
 ]

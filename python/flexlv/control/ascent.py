@@ -1,6 +1,10 @@
-"""Frozen-time margins along an ascent: :func:`example_ascent` gives points along an ascent
-of a vehicle, with the Eq. 18 coefficients of each point from the core's flight-condition model
-(lift-off, speed 0, included), and :func:`ascent_margins` the margins at every point."""
+"""Frozen-time margins along an ascent.
+
+:func:`example_ascent` is the margins table of an example ascent on which the propellant burns
+(:class:`flexlv.AscentMarginTable`, the vehicle, modes, gains and margins of every frozen time:
+:mod:`flexlv.ascent_loop`). :func:`example_ascent_points` gives the frozen points of the paper's
+idealised loop (the Eq. 18 coefficients of each point from the core's flight-condition model,
+the vehicle's own modes), and :func:`ascent_margins` the margins of that loop at every point."""
 
 from __future__ import annotations
 
@@ -12,7 +16,14 @@ import numpy as np
 from flexlv.control._params import axes, integer
 from flexlv.control.pitch import RigidPitch
 
-__all__ = ["AscentPoint", "AscentMargins", "example_ascent", "ascent_margins", "check_vehicle"]
+__all__ = [
+    "AscentPoint",
+    "AscentMargins",
+    "example_ascent",
+    "example_ascent_points",
+    "ascent_margins",
+    "check_vehicle",
+]
 
 
 @dataclass(frozen=True)
@@ -28,8 +39,25 @@ class AscentPoint:
     rigid: RigidPitch
 
 
-def example_ascent(vehicle=None, n_points: int = 7) -> tuple[AscentPoint, ...]:
-    """A documented example ascent of the paper's 20 m vehicle, for frozen-time margins.
+def example_ascent(vehicle=None, tanks=None, *, n_points: int = 7, **loop):
+    """The margins along an example ascent on which the propellant burns: a
+    :class:`flexlv.AscentMarginTable` (rigid gain and phase margins, each bending mode's
+    stabilisation and margin, ``bending_frequency`` rising as the propellant leaves).
+
+    ``vehicle=None``: the paper's 20 m vehicle with a 12 t first-stage tank
+    (:func:`flexlv.ascent_loop.example_ascent_loop`); another vehicle needs its ``tanks``
+    (:func:`flexlv.ascent.example_ascent_table`). Extra keyword arguments go to
+    :class:`flexlv.AscentLoop`.
+    """
+    from flexlv.ascent_loop import example_ascent_loop
+
+    return example_ascent_loop(vehicle, tanks, n_points=n_points, **loop).margins()
+
+
+def example_ascent_points(vehicle=None, n_points: int = 7) -> tuple[AscentPoint, ...]:
+    """Frozen points of an example ascent of the paper's 20 m vehicle, for the paper's idealised
+    loop (:func:`ascent_margins`; the vehicle's modes are its own at every point — for the
+    vehicle of each time with its propellant left see :func:`example_ascent`).
 
     An illustrative first-stage profile, not flight data: lift-off mass ``vehicle.mass`` (30 t
     at 1500 kg/m), burn time 60 s, 40 % of the lift-off mass burnt (mass ``m(t) = m0 (1 − 0.4
@@ -127,7 +155,7 @@ class AscentMargins:
 
 
 def ascent_margins(points, notch: str | None = None, *, vehicle, criteria=None, **parts) -> AscentMargins:
-    """Margins at every frozen-time point of ``points`` (:func:`example_ascent`) of ``vehicle``
+    """Margins at every frozen-time point of ``points`` (:func:`example_ascent_points`) of ``vehicle``
     (required: the vehicle the points were made for, e.g. ``flexlv.Vehicle.paper_example()``):
     at each point a :class:`flexlv.PitchLoop` of the vehicle with that point's rigid coefficients
     (gains from the loop's bandwidth design, so they are rescheduled with the flight condition),
@@ -138,7 +166,7 @@ def ascent_margins(points, notch: str | None = None, *, vehicle, criteria=None, 
     check_vehicle(vehicle)
     pts = tuple(points)
     if not pts or not all(isinstance(p, AscentPoint) for p in pts):
-        raise TypeError("points must be a non-empty sequence of AscentPoint (see example_ascent)")
+        raise TypeError("points must be a non-empty sequence of AscentPoint (see example_ascent_points)")
     out = []
     for p in pts:
         loop = PitchLoop(vehicle, rigid=p.rigid, **parts)

@@ -207,25 +207,25 @@ def figures_closed_loop(out_dir, loop: PitchLoop | None = None, t_end: float = 6
 ASCENT_THRUST_TO_WEIGHT = 1.5
 ASCENT_VACUUM_THRUST_RATIO = 1.1
 _G0 = 9.80665  # standard gravity, m/s²
-_SCALE_HEIGHT = 7200.0  # m, the exponential atmosphere of example_ascent
+_SCALE_HEIGHT = 7200.0  # m, the exponential atmosphere of example_ascent_points
 
 
 def physical_ascent(vehicle, n_points: int = 7) -> tuple:
-    """The example ascent (:func:`flexlv.control.example_ascent`: mass, air speed, dynamic
+    """The example ascent (:func:`flexlv.control.example_ascent_points`: mass, air speed, dynamic
     pressure and rigid coefficients) with a thrust a vehicle of that mass can have.
 
-    ``example_ascent`` sweeps the thrust from 0.34 to 0.56 P0cr to show the approach to the
+    ``example_ascent_points`` sweeps the thrust from 0.34 to 0.56 P0cr to show the approach to the
     critical load (about 10 GN for the paper's 30 t, 20 m vehicle — an acceleration of 10⁴ g). Here
     the thrust is ``T(t) = T_sl (1 + (r_vac − 1)(1 − e^{−h/H}))`` with ``T_sl`` = 1.5 × the lift-off
     weight (:data:`ASCENT_THRUST_TO_WEIGHT`), ``r_vac`` = 1.1 (:data:`ASCENT_VACUUM_THRUST_RATIO`),
-    the altitude ``h = V t / 2`` and scale height ``H`` = 7.2 km of ``example_ascent``: about 0.44 to
+    the altitude ``h = V t / 2`` and scale height ``H`` = 7.2 km of ``example_ascent_points``: about 0.44 to
     0.48 MN, some 2·10⁻⁵ of P0cr, so the margins along it follow the flight condition.
     """
     import dataclasses
 
-    from flexlv.control import example_ascent
+    from flexlv.control import example_ascent_points
 
-    points = example_ascent(vehicle, n_points=n_points)
+    points = example_ascent_points(vehicle, n_points=n_points)
     t_sl = ASCENT_THRUST_TO_WEIGHT * points[0].mass * _G0
     out = []
     for pt in points:
