@@ -231,3 +231,18 @@ def test_the_launcher_page_quotes_the_margins():
         row = next(line for line in page.splitlines() if line.startswith(f"| {cells[0]} | "))
         got = [c.strip() for c in row.strip("|").split("|")]
         assert [got[0], got[4], got[7], got[9], got[11], got[12], got[13], got[14]] == cells, row
+
+
+def test_plots_draw_apart_from_computing(launcher_margins, paper):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    ax = launcher_margins.plot()
+    assert len(ax) == 4 and any("slosh" in t.get_text() for t in ax[3].get_legend().get_texts())
+    with pytest.raises(TypeError, match="ax must be"):
+        launcher_margins.plot(ax="x")
+    r = paper.simulate(paper.margins(), 0.0, 2.0, segment=1.0)
+    assert len(r.plot()) == 2 and r.segment_start.tolist() == [0.0, 1.0]
+    plt.close("all")
