@@ -639,6 +639,10 @@ class AscentLoop:
                 raise ValueError(f"slosh[{i}].tank = {s.tank!r}; allowed: a tank of the ascent, {names}")
         self.slosh = tuple(slosh)
         x_imu = ascent.structure.x_imu
+        if sensors is not None and (isinstance(sensors, (str, bytes)) or not isinstance(sensors, Sequence)):
+            raise TypeError(
+                f"sensors must be a list of flexlv.flight.Sensor or None, got {type(sensors).__name__}"
+            )
         se = (Sensor("attitude", x_imu), Sensor("rate", x_imu)) if sensors is None else tuple(sensors)
         for i, sensor in enumerate(se):
             if not isinstance(sensor, Sensor):
