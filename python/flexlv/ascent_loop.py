@@ -259,23 +259,22 @@ def _airframe(fp: FlightPoint, plant, n_modes: int, damping: np.ndarray) -> tupl
     c_rate = c[outputs.index("rate")]
     c_theta = np.zeros(len(names))
     c_theta[names.index("theta")] = 1.0
-    # the modes the margins assess: the plant's oscillatory poles nearest each uncoupled frequency
+    # the modes the margins assess: the plant's oscillatory poles assigned to the uncoupled
+    # frequencies (least total log distance)
     ev = np.linalg.eigvals(a)
     osc = sorted({round(float(abs(e)), 12): e for e in ev if e.imag > 1e-9}.values(), key=abs)
     w_bend = np.asarray(fp.vehicle.natural_frequencies(n_modes))
     w_slosh = [2 * math.pi * f for f in fp.slosh_frequency if math.isfinite(f)]
     zetas = list(damping) + [s_.damping for s_ in fp.slosh if s_ is not None]
-    modes = []
-    used: set[int] = set()
-    for w0, z0 in zip([*w_bend, *w_slosh], zetas):
-        free = [i for i in range(len(osc)) if i not in used]
-        if not free:
-            modes.append((w0 / (2 * math.pi), z0))
-            continue
-        i = min(free, key=lambda j: abs(math.log(abs(osc[j]) / w0)))
-        used.add(i)
-        e = osc[i]
-        modes.append((float(abs(e) / (2 * math.pi)), float(-e.real / abs(e))))
+    uncoupled = [*w_bend, *w_slosh]
+    modes = [(w0 / (2 * math.pi), z0) for w0, z0 in zip(uncoupled, zetas)]  # when no pole is left
+    if osc:
+        from scipy.optimize import linear_sum_assignment
+
+        cost = np.abs(np.log(np.abs(np.array(osc))[None, :] / np.array(uncoupled)[:, None]))
+        for i, j in zip(*linear_sum_assignment(cost)):
+            e = osc[j]
+            modes[i] = (float(abs(e) / (2 * math.pi)), float(-e.real / abs(e)))
     af = _core.Airframe(
         np.ascontiguousarray(a),
         b.tolist(),
@@ -869,10 +868,15 @@ class AscentLoop:
             if t_start is None
             else as_finite_float("t_start", t_start, t0, t1, f"{t0:g} <= t_start <= {t1:g} s")
         )
-        hi = t1 if t_end is None else as_finite_float("t_end", t_end, lo, t1, f"{lo:g} < t_end <= {t1:g} s")
-        if not hi > lo:
-            raise ValueError(f"t_end = {hi:g} s; allowed: t_end > t_start = {lo:g} s")
-        seg = as_finite_float("segment", segment, 1.0 / self.fs, hi - lo, f"1/fs <= segment <= {hi - lo:g} s")
+        hi = t1 if t_end is None else as_finite_float("t_end", t_end, t0, t1, f"{t0:g} < t_end <= {t1:g} s")
+        if not hi - lo >= 1.0 / self.fs:
+            raise ValueError(
+                f"t_end = {hi:g} s, t_start = {lo:g} s; allowed: t_end - t_start >= 1/fs = {1.0 / self.fs:g} s"
+            )
+        seg = as_finite_float(
+            "segment", segment, 1.0 / self.fs, math.inf, f"segment >= 1/fs = {1.0 / self.fs:g} s"
+        )
+        seg = min(seg, hi - lo)  # one segment for the whole run
         th0 = as_finite_float("initial_attitude", initial_attitude, -1.0, 1.0, "|initial_attitude| <= 1 rad")
         if frozen is not None:
             frozen = as_finite_float("frozen", frozen, t0, t1, f"{t0:g} <= frozen <= {t1:g} s")
