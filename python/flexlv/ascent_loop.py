@@ -221,7 +221,8 @@ def _rigid_design_model(fp: FlightPoint, plant) -> RigidPitch:
         x_cp = x_g
     else:
         n_alpha, v, x_cp = fp.aero.normal_force_slope, fp.aero.speed, fp.aero.x_cp
-    a3 = -n_alpha / (m * v) if v > 0 else 0.0
+    axial = thrust - (0.0 if fp.aero is None else fp.aero.drag)
+    a3 = -(n_alpha + axial) / (m * v) if v > 0 else 0.0
     m_alpha = n_alpha * (x_g - x_cp) / inertia
     b1 = thrust * l_g / inertia
     b2 = -thrust / (m * v) if v > 0 else 0.0
