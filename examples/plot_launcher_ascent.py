@@ -5,7 +5,7 @@ Margins of a two-stage launcher along its ascent
 A 70 m, 545 t two-stage launcher of public order-of-magnitude data
 (:func:`flexlv.ascent_loop.example_launcher_ascent`): a gimballed engine, two slosh tanks (the
 first stage's oxygen, draining, and the second stage's, full), the aerodynamics of an ISA gravity
-turn with max-q near Mach 1.3, and the first-stage burn as an ascent table on which 347 t of
+turn with max-q of 32.5 kPa near Mach 1.3, and the first-stage burn as an ascent table on which 347 t of
 propellant leave. At every frozen time the vehicle is rebuilt with the propellant left, its
 bending modes, slosh frequencies ``sqrt(a/ℓ)`` and aerodynamics recomputed, the PD gains designed
 on its rigid model, and the margins of the sampled loop evaluated (docs/theory.md §12).
@@ -16,7 +16,7 @@ import numpy as np
 
 from flexlv.ascent_loop import LAUNCHER_CONTROLLER, LAUNCHER_FILTERS, example_launcher_ascent
 
-loop = example_launcher_ascent(n_points=7)
+loop = example_launcher_ascent(n_points=11)
 print(loop)
 loop.ascent.plot()
 plt.show()
@@ -40,11 +40,11 @@ plt.show()
 # %%
 # A bending filter that passes the criteria
 # -----------------------------------------
-# The rigid bandwidth lowered to 0.42 rad/s, a roll-off at 0.4 Hz and a notch scheduled on each
+# The rigid bandwidth lowered to 0.46 rad/s, a roll-off at 0.42 Hz and a notch scheduled on each
 # time's first bending frequency (``notch_frequency="bending1"``): every bending and slosh mode
 # gain-stabilised by at least 6 dB at every time, the rigid margins kept (the page "Launcher"
 # discusses the table).
-designed = example_launcher_ascent(n_points=7, controller=LAUNCHER_CONTROLLER, filters=LAUNCHER_FILTERS)
+designed = example_launcher_ascent(n_points=11, controller=LAUNCHER_CONTROLLER, filters=LAUNCHER_FILTERS)
 m = designed.margins("bending1")
 print("criteria met at every time:", bool(np.all(m.meets_criteria)))
 m.plot()

@@ -1007,13 +1007,13 @@ LAUNCHER_TANKS = (
 
 
 #: The bending-filter design that passes the margin criteria along :func:`example_launcher_ascent`
-#: (docs/launcher.md): the rigid bandwidth 0.42 rad/s at ζ = 0.8, a roll-off at 0.4 Hz (ζ = 0.5)
-#: and a notch 0.5 Hz wide scheduled on the first bending mode (``margins("bending1")``).
-LAUNCHER_CONTROLLER = BandwidthDesign(0.42, 0.8)
-LAUNCHER_FILTERS = FilterChain(rolloff=Rolloff(0.4, 0.5), notch=Notch(bandwidth=0.5))
+#: (docs/launcher.md): the rigid bandwidth 0.46 rad/s at ζ = 0.72, a roll-off at 0.42 Hz (ζ = 0.5)
+#: and a notch 0.3 Hz wide scheduled on the first bending mode (``margins("bending1")``).
+LAUNCHER_CONTROLLER = BandwidthDesign(0.46, 0.72)
+LAUNCHER_FILTERS = FilterChain(rolloff=Rolloff(0.42, 0.5), notch=Notch(bandwidth=0.3))
 
 
-def example_launcher_ascent(n_points: int = 7, **loop) -> AscentLoop:
+def example_launcher_ascent(n_points: int = 11, **loop) -> AscentLoop:
     """The 70 m two-stage launcher of :func:`flexlv.flight.example_launcher` along its first-stage
     burn (order-of-magnitude data, not those of one vehicle).
 
@@ -1026,7 +1026,8 @@ def example_launcher_ascent(n_points: int = 7, **loop) -> AscentLoop:
                                 (10-24 m), full
     ascent                      :func:`flexlv.ascent.example_ascent_table`: thrust-to-weight 1.4
                                 rising 10 % over the burn, gravity turn through the ISA
-                                atmosphere, diameter 3.7 m; max-q of some 30 kPa near Mach 1.3
+                                atmosphere, diameter 3.7 m; max-q of 32.5 kPa at 63 s, V = 414
+                                m/s (near Mach 1.3)
     engine                      thrust through the gimbal at 68.3 m
     slosh                       stage 1 oxygen: 5.3 % of the liquid left, pendulum 0.9 m hinged
                                 0.3 m ahead of the surface; stage 2: 4.1 %, 0.8 m; 1 % damping

@@ -212,13 +212,13 @@ def test_the_launcher_page_quotes_the_margins():
     from pathlib import Path
 
     page = (Path(__file__).resolve().parents[2] / "docs" / "launcher.md").read_text(encoding="utf-8")
-    designed = example_launcher_ascent(n_points=7, controller=LAUNCHER_CONTROLLER, filters=LAUNCHER_FILTERS)
+    designed = example_launcher_ascent(n_points=11, controller=LAUNCHER_CONTROLLER, filters=LAUNCHER_FILTERS)
     m = designed.margins("bending1")
     assert np.all(m.meets_criteria)
     # the flight with the scheduled gains, as the page tells it
     r = designed.simulate(m, segment=5.0, initial_attitude=math.radians(0.5))
-    assert np.degrees(np.max(np.abs(r.theta[r.time > 30.0]))) < 0.025
-    assert np.degrees(np.max(np.abs(r.delta))) < 4.4
+    assert np.degrees(np.max(np.abs(r.theta[r.time > 30.0]))) < 0.02
+    assert np.degrees(np.max(np.abs(r.delta))) < 5.2
     assert np.all(r.spectral_radius < 1.0)
     for r in m.table():
         lox = "—" if r["slosh_stage1_lox_stabilisation"] == "" else f"{r['slosh_stage1_lox_margin']:.1f}"
