@@ -93,6 +93,7 @@ _LAZY: dict[str, str] = {
     "AscentMargins": "flexlv.control",
     "ascent_margins": "flexlv.control",
     "example_ascent": "flexlv.control",
+    "example_ascent_points": "flexlv.control",
     # flight
     "Engine": "flexlv.flight",
     "SloshMode": "flexlv.flight",
@@ -100,6 +101,9 @@ _LAZY: dict[str, str] = {
     "Sensor": "flexlv.flight",
     # ascent
     "Ascent": "flexlv.ascent",
+    "AscentLoop": "flexlv.ascent_loop",
+    "AscentMarginTable": "flexlv.ascent_loop",
+    "SloshTank": "flexlv.ascent_loop",
     # dispersions
     "dispersions": "flexlv.dispersions",
     "stable_probability": "flexlv.dispersions",
@@ -121,6 +125,7 @@ _SUBMODULES = (
     "study",
     "io",
     "ascent",
+    "ascent_loop",
     "flight",
 )
 
@@ -187,11 +192,15 @@ __all__ = [
     "AscentMargins",
     "ascent_margins",
     "example_ascent",
+    "example_ascent_points",
     "Engine",
     "SloshMode",
     "Aerodynamics",
     "Sensor",
     "Ascent",
+    "AscentLoop",
+    "AscentMarginTable",
+    "SloshTank",
     "dispersions",
     "stable_probability",
     "FiniteElementBeam",
@@ -238,6 +247,7 @@ def __dir__() -> list[str]:
 
 if TYPE_CHECKING:  # the names as static type checkers and IDEs see them
     from flexlv.ascent import Ascent
+    from flexlv.ascent_loop import AscentLoop, AscentMarginTable, SloshTank
     from flexlv.control import (
         Actuator,
         AdaptiveNotch,
@@ -264,6 +274,7 @@ if TYPE_CHECKING:  # the names as static type checkers and IDEs see them
         TailForce,
         ascent_margins,
         example_ascent,
+        example_ascent_points,
         notch_coefficients,
     )
     from flexlv.dispersions import dispersions, stable_probability
