@@ -64,6 +64,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     bind::notch::register(m)?;
     bind::integrate::register(m)?;
     bind::closed_loop::register(m)?;
+    bind::dispersions::register(m)?;
     bind::vehicle::register(m)?;
     bind::flight::register(m)?;
     bind::pulsating::register(m)?;

@@ -12,10 +12,14 @@ module
   Dask ``distributed.Client``'s ``get_executor()``), on a ``distributed.Client`` or on the Dask
   scheduler at an address ``"tcp://host:port"``. A cluster that does not answer, or has no worker
   within ``CLUSTER_TIMEOUT`` s, fails with a ``TimeoutError`` saying so;
-- cuts the missing points into chunks: in this process sized by their measured duration to last
+- cuts the missing points into chunks sized by their measured duration: in this process to last
   about ``CHUNK_SECONDS`` (a given ``chunk_size`` is only an upper bound), so that Ctrl-C stops
-  the work within a fraction of a second on any machine; on an executor they have a fixed size
-  (given, or the work's default);
+  the work within a fraction of a second on any machine; on an executor to last about
+  ``EXECUTOR_CHUNK_SECONDS`` on a worker (the scheduler's cost per task is then a small part of
+  it), unless the work or the caller fixes their size;
+- keeps a bounded number of chunks in flight on an executor (``IN_FLIGHT_PER_WORKER`` per worker
+  thread), so that the client's memory and the work lost to Ctrl-C stay bounded whatever the
+  number of points;
 - appends every finished chunk to a :class:`flexlv._checkpoint.Checkpoint` and, on a rerun with
   the same arguments, reuses its records (each checked before use: range, fields, shapes, dtypes
   and the work's own value check; an unusable record is dropped, logged and recomputed);
@@ -23,7 +27,8 @@ module
 
 Interruption. Ctrl-C (``KeyboardInterrupt``) cancels the chunks not started and raises within
 about ``WAIT_SECONDS`` after every chunk finished by then has been stored and checkpointed; the
-chunks still running are abandoned. Any other exception (a raising progress callback, a failed
+chunks still running are abandoned (in this process, work that takes a ``stop`` flag,
+``GridWork.stoppable``, is told to stop: its core call returns between two points). Any other exception (a raising progress callback, a failed
 executor task) also cancels the chunks not started, waits for the running ones (Ctrl-C stops that
 wait), checkpoints every finished chunk and is re-raised. The progress callback is not called
 again once the work is interrupted.
@@ -51,6 +56,8 @@ __all__ = [
     "CHUNK_SECONDS",
     "CLUSTER_TIMEOUT",
     "DEFAULT_CHUNK_SIZE",
+    "EXECUTOR_CHUNK_SECONDS",
+    "IN_FLIGHT_PER_WORKER",
     "FIRST_CHUNK_SIZE",
     "WAIT_SECONDS",
     "GridRun",
@@ -67,6 +74,10 @@ log = logging.getLogger(__name__)
 DEFAULT_CHUNK_SIZE = 256
 #: Target duration of one chunk in this process, s (the chunks adapt to it).
 CHUNK_SECONDS = 0.2
+#: Target duration of one chunk on an executor's worker, s (when the chunks are sized by time).
+EXECUTOR_CHUNK_SECONDS = 2.0
+#: Chunks kept submitted per worker thread of an executor.
+IN_FLIGHT_PER_WORKER = 2
 #: Size of the first chunks in this process, before any has been timed.
 FIRST_CHUNK_SIZE = 1
 #: Longest wait for a chunk before the waiting thread looks at signals again, s.
@@ -92,7 +103,9 @@ class GridWork:
     total : int
         Number of points.
     fields : dict
-        Per-point array name -> dtype string (``"U"`` for text, e.g. a failure's reason).
+        Per-point array name -> dtype string (``"U"`` for text, e.g. a failure's reason;
+        ``"T"`` for text sent compactly: the chunk's ``name`` is a ``uint32`` code per point, 0
+        for ``""`` and ``c`` for ``name_messages[c - 1]``, its distinct messages).
     fill : dict
         The initial value of each field.
     shapes : dict, optional
@@ -100,6 +113,9 @@ class GridWork:
     check : callable, optional
         ``check(arrays) -> str | None``: why a checkpoint record's arrays cannot be used beyond
         their shapes and dtypes (unknown outcome codes, out-of-range mode numbers).
+    stoppable : bool
+        ``compute`` takes a keyword ``stop`` (a ``flexlv._core.StopFlag``), set on Ctrl-C in
+        this process.
     """
 
     compute: Callable[..., dict]
@@ -109,6 +125,7 @@ class GridWork:
     fill: dict
     shapes: dict = field(default_factory=dict)
     check: Callable[[dict], str | None] | None = None
+    stoppable: bool = False
 
 
 @dataclass(frozen=True)
@@ -303,8 +320,16 @@ class _Chunks:
     ``CHUNK_SECONDS`` on any machine, loaded or not, whatever ``chunk_size`` says.
     """
 
-    def __init__(self, done: np.ndarray, chunk_size: int | None, max_chunk: int, timed: bool):
+    def __init__(
+        self,
+        done: np.ndarray,
+        chunk_size: int | None,
+        max_chunk: int,
+        timed: bool,
+        seconds: float = CHUNK_SECONDS,
+    ):
         self.adaptive = timed
+        self.seconds = seconds
         self.cap = max(1, min(max_chunk, chunk_size or max_chunk))
         self.size = min(FIRST_CHUNK_SIZE, self.cap) if timed else (chunk_size or max_chunk)
         self.runs = deque(tasks(done, max(done.size, 1) if timed else self.size))
@@ -326,12 +351,12 @@ class _Chunks:
         """A chunk of ``count`` points took ``seconds``: the size of the next ones."""
         if self.adaptive:
             per_point = max(seconds, 1e-6) / count
-            self.size = int(min(4 * max(self.size, count), max(1, CHUNK_SECONDS / per_point), self.cap))
+            self.size = int(min(4 * max(self.size, count), max(1, self.seconds / per_point), self.cap))
 
 
-def _timed(compute: Callable[..., dict], *args) -> tuple[dict, float]:
+def _timed(compute: Callable[..., dict], *args, **kwargs) -> tuple[dict, float]:
     t0 = time.perf_counter()
-    arrays = compute(*args)
+    arrays = compute(*args, **kwargs)
     return arrays, time.perf_counter() - t0
 
 
@@ -352,15 +377,28 @@ def _record_problem(work: GridWork, start: int, count: int, arrays: dict) -> str
         if dtype == "U":
             if v.dtype.kind != "U":
                 return f"{k!r} has dtype {v.dtype}, expected a unicode string"
+        elif dtype == "T":
+            table = arrays.get(f"{k}_messages")
+            if v.dtype != np.uint32:
+                return f"{k!r} has dtype {v.dtype}, expected uint32 codes"
+            if table is None or table.ndim != 1 or (table.size and table.dtype.kind != "U"):
+                return f"no 1-d unicode {k + '_messages'!r} array"
+            if v.size and int(v.max()) > table.size:
+                return f"{k!r} has a code above its {table.size} messages"
         elif v.dtype != np.dtype(dtype):
             return f"{k!r} has dtype {v.dtype}, expected {np.dtype(dtype)}"
     return None if work.check is None else work.check(arrays)
 
 
-def _store(out: dict, done: np.ndarray, start: int, count: int, arrays: dict) -> None:
+def _store(out: dict, done: np.ndarray, start: int, count: int, arrays: dict, fields: dict) -> None:
     sl = slice(start, start + count)
     for k in out:
-        out[k][sl] = arrays[k]
+        if fields[k] == "T":
+            codes = np.asarray(arrays[k])
+            table = np.concatenate([[""], np.asarray(arrays[f"{k}_messages"], dtype=object)])
+            out[k][sl] = table[codes]
+        else:
+            out[k][sl] = arrays[k]
     done[sl] = True
 
 
@@ -376,7 +414,8 @@ def run_grid(
     header: dict | None = None,
     chunk_size: int | None = None,
     max_chunk: int,
-    executor_chunk: int = DEFAULT_CHUNK_SIZE,
+    executor_chunk: int | None = DEFAULT_CHUNK_SIZE,
+    executor_max_chunk: int | None = None,
     threads: int = 1,
     unit: str,
     desc: str,
@@ -386,10 +425,12 @@ def run_grid(
     checkpoint as each chunk finishes.
 
     ``executor=None``: in this process, ``threads`` chunks at a time (1 for work that is parallel
-    inside a chunk); else on the executor (see :func:`check_executor`), every chunk submitted at
-    once. On an executor ``chunk_size`` (default ``executor_chunk``) points per chunk; here sized
-    by measured time (about ``CHUNK_SECONDS`` per chunk, at most ``max_chunk`` points and at
-    most ``chunk_size`` if given). The executor is connected before
+    inside a chunk); else on the executor (see :func:`check_executor`), ``IN_FLIGHT_PER_WORKER``
+    chunks per worker thread at a time. On an executor ``chunk_size`` (default
+    ``executor_chunk``; ``None``: sized by measured time to about ``EXECUTOR_CHUNK_SECONDS``, at
+    most ``executor_max_chunk`` points) points per chunk; here sized by measured time (about
+    ``CHUNK_SECONDS`` per chunk, at most ``max_chunk`` points and at most ``chunk_size`` if
+    given). The executor is connected before
     the checkpoint file is opened. Arguments are expected checked (:func:`check_executor`,
     :func:`check_checkpoint`, :func:`flexlv._progress.check_progress`). Interruption: see the
     module documentation.
@@ -397,7 +438,7 @@ def run_grid(
     check_progress(progress)
     total = work.total
     out = {
-        k: np.full((total, *work.shapes.get(k, ())), work.fill[k], dtype=object if dtype == "U" else dtype)
+        k: np.full((total, *work.shapes.get(k, ())), work.fill[k], dtype=object if dtype in "UT" else dtype)
         for k, dtype in work.fields.items()
     }
     done = np.zeros(total, dtype=bool)
@@ -414,13 +455,13 @@ def run_grid(
                     dropped += 1
                     log.warning("checkpoint %s: record at %d dropped: %s", checkpoint, start, reason)
                     continue
-                _store(out, done, start, count, arrays)
+                _store(out, done, start, count, arrays, work.fields)
         resumed = int(done.sum())
 
         bar = Progress(progress, total, resumed, unit=unit, desc=desc)
 
         def finish(start: int, stop: int, arrays: dict, report: bool = True) -> None:
-            _store(out, done, start, stop - start, arrays)
+            _store(out, done, start, stop - start, arrays, work.fields)
             if ckpt is not None:
                 ckpt.append(start, stop - start, arrays)
             if report:
@@ -431,35 +472,66 @@ def run_grid(
                 chunks = _Chunks(done, chunk_size, max_chunk, timed=True)
                 n = max(1, min(threads, total - resumed))
                 here = cf.ThreadPoolExecutor(max_workers=n, thread_name_prefix="flexlv-work")
+                stop = None
+                if work.stoppable:
+                    from flexlv import _core
+
+                    stop = _core.StopFlag()
                 try:
-                    _run(here, work, chunks, n, True, finish)
+                    _run(here, work, chunks, n, True, finish, stop)
                 finally:
                     here.shutdown(wait=False, cancel_futures=True)
             else:
-                chunks = _Chunks(done, chunk_size or executor_chunk, max_chunk, timed=False)
-                _run(pool, work, chunks, None, False, finish)
+                fixed = chunk_size or executor_chunk
+                if fixed:
+                    chunks = _Chunks(done, fixed, max_chunk, timed=False)
+                else:
+                    chunks = _Chunks(
+                        done, None, executor_max_chunk or max_chunk, timed=True, seconds=EXECUTOR_CHUNK_SECONDS
+                    )
+                _run(pool, work, chunks, IN_FLIGHT_PER_WORKER * _worker_threads(pool), chunks.adaptive, finish)
         finally:
             bar.close()
-    arrays = {k: (v.astype(str) if work.fields[k] == "U" else v) for k, v in out.items()}
+    arrays = {k: (v.astype(str) if work.fields[k] in "UT" else v) for k, v in out.items()}
     return GridRun(arrays=arrays, resumed=resumed, computed=total - resumed, dropped=dropped)
 
 
-def _run(pool, work: GridWork, chunks: _Chunks, in_flight: int | None, timed: bool, finish) -> None:
-    """Keep ``in_flight`` chunks (``None``: all of them) submitted to ``pool`` and store each as
-    it completes, waiting in slices of ``WAIT_SECONDS`` so that Ctrl-C is seen promptly.
+def _worker_threads(pool) -> int:
+    """The worker threads behind an executor: a Dask cluster's (all its workers' threads, at
+    least 1), a pool's ``_max_workers``, else this machine's cores."""
+    client = _dask_client_of(pool)
+    if client is not None:
+        try:
+            workers = client.scheduler_info().get("workers", {})
+            return max(1, sum(int(w.get("nthreads", 1)) for w in workers.values()))
+        except Exception:  # noqa: BLE001 - an answer we cannot read: a safe guess
+            return os.cpu_count() or 1
+    n = getattr(pool, "_max_workers", None)
+    return n if isinstance(n, int) and n > 0 else os.cpu_count() or 1
+
+
+def _run(pool, work: GridWork, chunks: _Chunks, in_flight: int, timed: bool, finish, stop=None) -> None:
+    """Keep ``in_flight`` chunks submitted to ``pool`` and store each as it completes, waiting
+    in slices of ``WAIT_SECONDS`` so that Ctrl-C is seen promptly.
 
     ``timed``: the chunks run through :func:`_timed` and their durations size the next ones.
-    On an interruption every finished chunk is kept (see the module documentation).
+    ``stop``: a ``flexlv._core.StopFlag`` handed to every chunk (``work.stoppable``) and set on
+    any interruption. On an interruption every finished chunk is kept (see the module
+    documentation).
     """
     futures: dict = {}
+    extra = {} if stop is None else {"stop": stop}
     try:
         while True:
-            while in_flight is None or len(futures) < in_flight:
+            while len(futures) < in_flight:
                 chunk = chunks.next()
                 if chunk is None:
                     break
                 args = work.arguments(*chunk)
-                f = pool.submit(_timed, work.compute, *args) if timed else pool.submit(work.compute, *args)
+                if timed:
+                    f = pool.submit(_timed, work.compute, *args, **extra)
+                else:
+                    f = pool.submit(work.compute, *args, **extra)
                 futures[f] = chunk
             if not futures:
                 return
@@ -472,6 +544,8 @@ def _run(pool, work: GridWork, chunks: _Chunks, in_flight: int | None, timed: bo
                     chunks.timed(e - s, seconds)
                 finish(s, e, result)
     except BaseException as exc:
+        if stop is not None and isinstance(exc, KeyboardInterrupt):
+            stop.set()
         for f in futures:
             f.cancel()
         running = [f for f in futures if not f.cancelled()]

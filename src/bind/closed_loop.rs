@@ -79,6 +79,34 @@ pub struct PyLoopConfig {
     core: LoopConfig,
 }
 
+impl PyLoopConfig {
+    /// The flat settings this configuration was built from (its notch apart).
+    pub(crate) fn settings(&self) -> flexlv_core::closed_loop::LoopSettings {
+        flexlv_core::closed_loop::LoopSettings {
+            fs: self.fs,
+            a: self.core.rigid.a,
+            b: self.core.rigid.b,
+            actuator: self.core.actuator.dynamics,
+            rate_limit: self.rate_limit,
+            deflection_limit: self.deflection_limit,
+            kp: self.kp,
+            kd: self.kd,
+            ki: self.ki,
+            force_per_rad: self.force_per_rad,
+            rolloff_hz: self.rolloff_hz,
+            rolloff_damping: self.rolloff_damping,
+            delay_samples: self.delay_samples,
+            divergence_bound: self.divergence_bound,
+            rate_substeps: self.rate_substeps,
+            notch_bandwidth: self.notch_bandwidth,
+            forgetting: self.forgetting,
+            estimator_highpass_hz: self.estimator_highpass_hz,
+            observer_hz: self.observer_hz,
+            hold_level: self.hold_level,
+        }
+    }
+}
+
 #[pymethods]
 impl PyLoopConfig {
     #[new]
@@ -357,7 +385,7 @@ pub struct PyMarginCriteria {
 }
 
 impl PyMarginCriteria {
-    fn core(&self) -> MarginCriteria {
+    pub(crate) fn core(&self) -> MarginCriteria {
         MarginCriteria {
             rigid_gain_db: self.rigid_gain_db,
             rigid_phase_deg: self.rigid_phase_deg,

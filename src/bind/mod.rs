@@ -1,5 +1,6 @@
 //! One file per physics stage; each exposes `register(m)`.
 pub mod closed_loop;
+pub mod dispersions;
 pub mod flight;
 pub mod integrate;
 pub mod notch;

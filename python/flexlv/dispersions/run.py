@@ -20,16 +20,20 @@ Stable means every closed-loop eigenvalue of the sampled loop inside the unit ci
 ``|Im(fs ln z)| / 2 pi``.
 
 Work is cut into chunks of consecutive samples, run, checkpointed and interrupted by
-:mod:`flexlv._work` (as the stability maps are). Each sample depends only on its own factors, so
-the dataset is the same, bit for bit, whatever the executor, the chunking or a resume.
+:mod:`flexlv._work` (as the stability maps are). A chunk is one core call
+(``flexlv._core.dispersions_batch``): the core builds each sample's vehicle, Ritz model,
+elastic models and loop from its factors and runs the analyses and the adaptive run, with no
+Python per sample; the failure reasons come back once each, the samples pointing at them by
+code. Each sample depends only on its own factors, so the dataset is the same, bit for bit,
+whatever the executor, the chunking or a resume.
 """
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import logging
-import math
 import os
 import time
 from typing import Any
@@ -48,15 +52,16 @@ log = logging.getLogger(__name__)
 
 #: The notch options and their meaning.
 NOTCHES = ("none", "fixed", "adaptive")
-#: Samples per chunk on an executor by default (in this process the chunks adapt to last about
+#: Samples per chunk on an executor by default: ``None``, sized by measured time (about
+#: ``flexlv._work.EXECUTOR_CHUNK_SECONDS`` per chunk on a worker; in this process about
 #: ``flexlv._work.CHUNK_SECONDS``).
-DEFAULT_CHUNK_SIZE = 8
+DEFAULT_CHUNK_SIZE = None
 #: Most samples per chunk in this process.
 MAX_CHUNK_SIZE = 256
+#: Most samples per chunk on an executor.
+MAX_EXECUTOR_CHUNK = 8192
 #: Largest n_samples * len(p0s) * len(notches) accepted (a bound on the result's memory).
 MAX_CASES = 10**8
-#: Longest failure reason kept per sample (characters).
-MAX_REASON = 400
 _RIGID = ("a1", "a2", "a3", "a4", "a5", "a6", "b1", "b2")
 
 _VARIABLES = {
@@ -114,6 +119,14 @@ def loop_spec(loop) -> dict:
             "forgetting": loop.forgetting,
             "force_per_rad": loop.force_per_rad,
             "divergence_bound": loop.divergence_bound,
+            **(
+                {}
+                if loop.tau is not None
+                else {
+                    "actuator_frequency": loop.actuator.frequency,
+                    "actuator_damping": loop.actuator.damping,
+                }
+            ),
         },
         "rigid": {k: float(getattr(rigid, k)) for k in _RIGID},
     }
@@ -171,11 +184,25 @@ def _build_loop(spec: dict, targets: dict, factors: dict):
     )
 
 
-def _worst(z: np.ndarray, fs: float) -> tuple[bool, float, float]:
-    """(stable, growth rate [1/s], its frequency [Hz]) of discrete closed-loop eigenvalues."""
-    i = int(np.argmax(np.abs(z)))
-    s = np.log(complex(z[i])) * fs
-    return bool(abs(z[i]) < 1.0), float(s.real), float(abs(s.imag) / (2 * math.pi))
+@functools.lru_cache(maxsize=4)
+def _nominal_loop(spec_json: str):
+    """The nominal loop of a spec (kept per process: a worker builds it once per run)."""
+    return _build_loop(json.loads(spec_json), {}, {})
+
+
+def _columns(names: tuple, targets: dict) -> list:
+    """What each factor column scales, as the core takes it: ``(list, index, field)``."""
+    out = []
+    for name in names:
+        col = []
+        for where, key in targets[name]:
+            if where == "vehicle":
+                lst, i, fld = key.split("[")[0], int(key.split("[")[1].split("]")[0]), key.split(".")[-1]
+                col.append((lst, i, fld))
+            else:
+                col.append((where, 0, key))
+        out.append(col)
+    return out
 
 
 # ----------------------------------------------------------------------------------------------
@@ -190,85 +217,54 @@ def compute_samples(
     notches: tuple,
     nominal_frequency: np.ndarray,
     t_end: float,
+    stop=None,
 ) -> dict:
-    """All cases of a chunk of samples: arrays with leading dimension ``len(factors)``.
+    """All cases of a chunk of samples in one core call: arrays with leading dimension
+    ``len(factors)``.
 
     ``factors`` (k, len(names)); ``targets``: what each name changes; ``nominal_frequency``
     (len(p0s),): the nominal loop's bending frequency at each p0, where the fixed notch sits and
-    the adaptive one starts. A sample whose factors make the vehicle or loop unphysical
-    (``ValueError``/``TypeError`` while building it), or whose computation raises a numerical
-    error, is marked ``failed`` with the reason.
+    the adaptive one starts. A sample whose factors make the vehicle or loop unphysical, or
+    whose computation fails, is marked ``failed``; ``error`` holds a code per sample (0: none,
+    ``c``: ``error_messages[c - 1]``, the chunk's distinct reasons). ``stop``: a
+    ``flexlv._core.StopFlag``; set, the call stops between samples (``KeyboardInterrupt``).
     """
-    k, n_p, n_n = len(factors), len(p0s), len(notches)
-    out = _empty(k, n_p, n_n)
-    for i in range(k):
-        drawn = dict(zip(names, (float(f) for f in factors[i])))
-        try:
-            try:
-                loop = _build_loop(spec, targets, drawn)
-            except (ValueError, TypeError) as exc:
-                at = ", ".join(f"{n} factor {f:.6g}" for n, f in drawn.items())
-                raise _Unphysical(f"unphysical draw ({at}): {exc}") from None
-            _one_sample(loop, p0s, notches, nominal_frequency, t_end, out, i)
-        except (_Unphysical, ArithmeticError, RuntimeError, np.linalg.LinAlgError) as exc:
-            out["failed"][i] = True
-            name = "" if isinstance(exc, _Unphysical) else f"{type(exc).__name__}: "
-            out["error"][i] = f"{name}{exc}"[:MAX_REASON]
-            for key in ("stable", "diverged"):
-                out[key][i] = False
-            for v in out.values():
-                if v.dtype.kind == "f":
-                    v[i] = np.nan
-    return out
+    from flexlv import _core
+    from flexlv.control.margins import criteria_or_default
 
-
-class _Unphysical(Exception):
-    """A sample whose drawn factors give no valid vehicle or loop."""
-
-
-def _one_sample(loop, p0s, notches, nominal_frequency, t_end, out, i) -> None:
-    fs = loop.fs
-    for a, p0 in enumerate(p0s):
-        p = float(p0)
-        ev = loop.elastic_model(p).eigenvalues()
-        osc = np.abs(ev.imag[ev.imag > 0])
-        out["bending_frequency"][i, a] = osc.min() / (2 * math.pi) if osc.size else math.nan
-        out["structural_growth"][i, a] = float(np.max(ev.real))
-        f_nom = float(nominal_frequency[a])
-        for b, notch in enumerate(notches):
-            diverged = False
-            if notch == "none":
-                z, f = loop.analyse(p, None).z, math.nan
-            elif notch == "fixed":
-                f = f_nom
-                z = loop.analyse(p, "fixed", f).z
-            else:
-                r = loop.simulate(p, t_end, "adaptive", notch_f0=f_nom)
-                est = r.frequency[np.isfinite(r.frequency)]
-                f = float(est[-1]) if est.size else f_nom
-                diverged = bool(r.diverged)
-                z = loop.analyse(p, "fixed", f).z
-            stable, g, gf = _worst(np.asarray(z), fs)
-            out["stable"][i, a, b] = stable and not diverged
-            out["growth_rate"][i, a, b] = g
-            out["growth_frequency"][i, a, b] = gf
-            out["notch_frequency"][i, a, b] = f
-            out["diverged"][i, a, b] = diverged
-        _margins(loop, p, notches, out, i, a)
-
-
-def _margins(loop, p, notches, out, i, a) -> None:
-    """Rigid gain, phase and delay margins of the sample at one p0 per notch option, from
-    ``PitchLoop.margins`` with the notch where it was analysed (adaptive: at its estimate)."""
-    for b, notch in enumerate(notches):
-        f = float(out["notch_frequency"][i, a, b])
-        if notch == "none":
-            m = loop.margins([p], None)
-        else:
-            m = loop.margins([p], "fixed", notch_frequency=f)
-        out["gain_margin_db"][i, a, b] = float(np.asarray(m.gain_margin_db)[0])
-        out["phase_margin_deg"][i, a, b] = float(np.asarray(m.phase_margin_deg)[0])
-        out["delay_margin_s"][i, a, b] = float(np.asarray(m.delay_margin_s)[0])
+    loop = _nominal_loop(json.dumps(spec, sort_keys=True))
+    probe = loop.notch_f0 if loop.notch_f0 is not None else loop.fs / 4
+    b = _core.dispersions_batch(
+        loop.config("adaptive", probe),
+        loop.vehicle._structure,
+        loop.n_modes,
+        [float(z) for z in spec["loop"]["damping"]],
+        float(spec["vehicle"]["x_imu"]),
+        float(spec["vehicle"]["x_force"]),
+        _columns(names, targets),
+        np.ascontiguousarray(factors, dtype=float).reshape(len(factors), len(names)),
+        [float(p) for p in p0s],
+        list(notches),
+        [float(f) for f in nominal_frequency],
+        float(t_end),
+        criteria_or_default(None),
+        stop,
+    )
+    return {
+        "stable": b.stable,
+        "growth_rate": b.growth_rate,
+        "growth_frequency": b.growth_frequency,
+        "notch_frequency": b.notch_frequency,
+        "diverged": b.diverged,
+        "bending_frequency": b.bending_frequency,
+        "structural_growth": b.structural_growth,
+        "gain_margin_db": b.gain_margin_db,
+        "phase_margin_deg": b.phase_margin_deg,
+        "delay_margin_s": b.delay_margin_s,
+        "failed": b.failed,
+        "error": b.reason_code,
+        "error_messages": np.array(b.reasons, dtype=str) if b.reasons else np.zeros(0, dtype="<U1"),
+    }
 
 
 # ----------------------------------------------------------------------------------------------
@@ -365,9 +361,12 @@ def dispersions(
     t_end : float
         Length of the adaptive-notch simulation, s, ``0 < t_end <= 60``.
     chunk_size : int, optional
-        Samples per chunk, ``1 <= chunk_size <= 10**6``. Default: with an executor 8; in this
-        process the chunks adapt to last about 0.2 s, so that Ctrl-C stops the run within a
-        fraction of a second.
+        Samples per chunk, ``1 <= chunk_size <= 10**6``. Default: sized by measured time, about
+        2 s of a worker per chunk on an executor (``flexlv._work.EXECUTOR_CHUNK_SECONDS``, at
+        most ``MAX_EXECUTOR_CHUNK`` samples), about 0.2 s in this process (at most
+        ``MAX_CHUNK_SIZE``, and at most ``chunk_size`` if given). With an executor a given
+        ``chunk_size`` fixes the size. Ctrl-C stops the run within a second whatever the size
+        (in this process the core call stops between samples).
 
     Returns
     -------
@@ -416,7 +415,7 @@ def dispersions(
     factors = draw_factors(params, n, seed, sampling)
     names = tuple(params)
     targets = {k: [list(t) for t in v[1]] for k, v in params.items()}
-    nominal = _build_loop(spec, targets, {})
+    nominal = _nominal_loop(json.dumps(spec, sort_keys=True))
     f_nom = np.array([nominal.bending_frequency(float(p)) for p in p0])
     args = (p0, nt, f_nom, t_end)
 
@@ -428,9 +427,10 @@ def dispersions(
         compute=compute_samples,
         arguments=arguments,
         total=n,
-        fields={k: "U" if v.dtype.kind == "U" else v.dtype.str for k, v in template.items()},
-        fill={k: v.flat[0] for k, v in template.items()},
+        fields={k: "T" if k == "error" else v.dtype.str for k, v in template.items()},
+        fill={k: "" if k == "error" else v.flat[0] for k, v in template.items()},
         shapes={k: v.shape[1:] for k, v in template.items()},
+        stoppable=True,
     )
     header = {
         "key": _key(spec, targets, names, factors, p0, nt, t_end),
@@ -449,6 +449,7 @@ def dispersions(
         chunk_size=cs,
         max_chunk=MAX_CHUNK_SIZE,
         executor_chunk=DEFAULT_CHUNK_SIZE,
+        executor_max_chunk=MAX_EXECUTOR_CHUNK,
         threads=os.cpu_count() or 1,
         unit="sample",
         desc="dispersions",
@@ -486,7 +487,7 @@ def _empty(n: int, n_p: int, n_n: int) -> dict:
             "structural_growth": np.full((n, n_p), np.nan),
         }
         | margins
-        | {"failed": np.zeros(n, dtype=bool), "error": np.full(n, "", dtype=f"<U{MAX_REASON}")}
+        | {"failed": np.zeros(n, dtype=bool), "error": np.zeros(n, dtype=np.uint32)}
     )
 
 

@@ -20,9 +20,12 @@
 //! * [`open_loop`] — the same loop broken at the actuator command, its frequency response, and
 //!   [`margins`]: rigid gain, phase and delay margins and the margins of every bending mode;
 //!   [`margins_sweep`] builds the operating points of a thrust sweep in the core, in parallel.
+//! * [`dispersions_batch`] — a chunk of Monte Carlo samples in one call: each sample's vehicle and
+//!   loop from its factors, then analysis, margins and the adaptive run at every thrust.
 
 mod config;
 mod defaults;
+mod dispersions;
 mod elastic;
 mod linear;
 mod margins;
@@ -36,6 +39,10 @@ pub use config::{LoopConfig, NotchMode};
 pub use defaults::{
     default_forgetting, vehicle_defaults, LoopDefaults, VehicleDefaults, DEFAULT_LOOP,
     FS_PER_FIRST_MODE, MAX_BATCH, MAX_SAMPLES,
+};
+pub use dispersions::{
+    dispersions_batch, Dispersed, DispersionBatch, DispersionCase, LoopSettings, NotchOption,
+    NotchSetting,
 };
 pub use elastic::ElasticModel;
 pub use linear::{analyse, LinearAnalysis};
