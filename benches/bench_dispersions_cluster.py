@@ -87,7 +87,7 @@ def campaign(loop, p0s, n: int, out: Path) -> None:
         distributed.Client(cluster) as client,
     ):
         client.wait_for_workers(2)
-        pids = [w["pid"] for w in client.scheduler_info()["workers"].values()]
+        pids = list(client.run(os.getpid).values())
         killed = {}
 
         def kill_one():

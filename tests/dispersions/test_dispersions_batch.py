@@ -135,3 +135,42 @@ def test_the_stop_flag_ends_a_long_call_between_samples():
     t.join(timeout=120)  # a bound against a hang, not a timing: one sample is milliseconds
     assert not t.is_alive()
     assert "stopped after" in result["stopped"]
+
+
+def test_local_cluster_with_a_killed_worker_and_a_resume_are_the_in_process_run(tmp_path):
+    """In this process, on a LocalCluster of 2 worker processes (127.0.0.1) with one worker killed
+    (SIGKILL) after the first chunk came back, and resumed from that run's checkpoint: the same
+    dataset, bit for bit."""
+    import os
+    import signal
+
+    import xarray as xr
+
+    distributed = pytest.importorskip("distributed")
+    params = {"kr": st.uniform(0.5, 1.0), "ei": st.uniform(0.8, 0.4), "tau": st.uniform(0.8, 0.4)}
+    n, p0s = 12, [0.0, 0.93 * CRIT]
+    here = flexlv.dispersions(LOOP, params, n, p0s, progress=False, t_end=0.5)
+    ckpt = tmp_path / "run.flexlv"
+    with (
+        distributed.LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+        ) as cluster,
+        distributed.Client(cluster, timeout="60s") as client,
+    ):
+        client.wait_for_workers(2, timeout=120)
+        pid = next(iter(client.run(os.getpid).values()))
+        seen = []
+
+        def progress(k, total):  # kill a worker once a chunk is in: Dask reruns its chunks
+            if not seen:
+                os.kill(pid, signal.SIGKILL)
+            seen.append(k)
+
+        dask = flexlv.dispersions(
+            LOOP, params, n, p0s, executor=client, checkpoint=ckpt, progress=progress, chunk_size=2, t_end=0.5
+        )
+        resumed = flexlv.dispersions(LOOP, params, n, p0s, executor=client, checkpoint=ckpt, progress=False, t_end=0.5)
+    assert seen[-1] == n and resumed.attrs["resumed_samples"] == n
+    xr.testing.assert_identical(dask, here)
+    resumed.attrs["resumed_samples"] = 0
+    xr.testing.assert_identical(resumed, here)

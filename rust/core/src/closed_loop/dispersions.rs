@@ -25,8 +25,7 @@ use faer::Mat;
 use super::config::{LoopConfig, NotchMode};
 use super::defaults::vehicle_defaults;
 use super::elastic::ElasticModel;
-use super::linear::analyse;
-use super::margins::{margins, MarginCriteria};
+use super::margins::{margins_and_eigenvalues, MarginCriteria};
 use super::plant::Airframe;
 use super::sim::{sample_count, ClosedLoop};
 use crate::error::{check_open, CoreError, CoreResult};
@@ -544,9 +543,10 @@ impl DispersionCase<'_> {
                         )
                     }
                 };
-                let la = analyse(&cfg, &airframe, centre).map_err(num)?;
-                let (stable, g, gf) = worst(&la.z, fs);
-                let m = margins(&cfg, &airframe, centre, &self.criteria).map_err(num)?;
+                // the margins' own closed-loop eigenvalues: those of `analyse` (one matrix)
+                let (m, z) = margins_and_eigenvalues(&cfg, &airframe, centre, &self.criteria)
+                    .map_err(num)?;
+                let (stable, g, gf) = worst(&z, fs);
                 let q = (i * np + a) * nn + b;
                 out.stable[q] = stable && !diverged;
                 out.growth_rate[q] = g;

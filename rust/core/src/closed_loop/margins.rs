@@ -263,6 +263,17 @@ pub fn margins(
     notch_frequency: Option<f64>,
     criteria: &MarginCriteria,
 ) -> CoreResult<LoopMargins> {
+    margins_and_eigenvalues(cfg, airframe, notch_frequency, criteria).map(|(m, _)| m)
+}
+
+/// [`margins`] and the discrete closed-loop eigenvalues z (re, im) it computed on the way (the
+/// same as [`super::analyse`]'s, from the same matrix), for callers that need both.
+pub fn margins_and_eigenvalues(
+    cfg: &LoopConfig,
+    airframe: &Airframe,
+    notch_frequency: Option<f64>,
+    criteria: &MarginCriteria,
+) -> CoreResult<(LoopMargins, Vec<(f64, f64)>)> {
     criteria.validate()?;
     let ol = open_loop(cfg, airframe, notch_frequency)?;
     let n = ol.dim;
@@ -476,7 +487,8 @@ pub fn margins(
             meets_criterion: meets,
         };
     }
-    Ok(LoopMargins {
+    let z = ev.iter().map(|e| (e.re, e.im)).collect();
+    let m = LoopMargins {
         stable: spectral_radius < 1.0,
         spectral_radius,
         gain_margin_db: gm_up,
@@ -489,7 +501,8 @@ pub fn margins(
         rigid_band_hz: rigid_band,
         rigid_meets_criteria,
         modes: out_modes,
-    })
+    };
+    Ok((m, z))
 }
 
 /// [`margins`] for many airframes (one per operating point) and notch frequencies, in parallel
