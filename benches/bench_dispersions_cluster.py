@@ -60,7 +60,9 @@ def per_sample_cpu(loop, p0s, n: int = 200, repeats: int = 3) -> None:
             compute_samples(spec, targets, names, factors, p0s, notches, f_nom, 2.0)
             cpu.append(time.thread_time() - c0)
         ms = 1e3 * statistics.median(cpu) / (n * len(p0s))
-        print(f"{load()} one chunk of {n} samples, notches {'+'.join(notches):20s}: {ms:6.3f} ms CPU per sample and thrust")
+        print(
+            f"{load()} one chunk of {n} samples, notches {'+'.join(notches):20s}: {ms:6.3f} ms CPU per sample and thrust"
+        )
 
 
 def campaign(loop, p0s, n: int, out: Path) -> None:
@@ -107,13 +109,21 @@ def campaign(loop, p0s, n: int, out: Path) -> None:
             f"{killed.get('at', 'never')} samples; checkpoint {ckpt.stat().st_size / 1e6:.1f} MB"
         )
         t0 = time.perf_counter()
-        resumed = flexlv.dispersions(loop, PARAMETERS, n, p0s, executor=client, checkpoint=ckpt, progress=False)
-        print(f"  resumed from the checkpoint in {time.perf_counter() - t0:.1f} s: {resumed.attrs['resumed_samples']} samples")
+        resumed = flexlv.dispersions(
+            loop, PARAMETERS, n, p0s, executor=client, checkpoint=ckpt, progress=False
+        )
+        print(
+            f"  resumed from the checkpoint in {time.perf_counter() - t0:.1f} s: {resumed.attrs['resumed_samples']} samples"
+        )
     resumed.attrs["resumed_samples"] = ds.attrs["resumed_samples"]
     xr.testing.assert_identical(resumed, ds)
     # a slice recomputed here, in one chunk
     m = min(n, 1000)
-    here = flexlv.dispersions(loop, PARAMETERS, n, p0s, progress=False, checkpoint=None, chunk_size=None) if n <= 4000 else None
+    here = (
+        flexlv.dispersions(loop, PARAMETERS, n, p0s, progress=False, checkpoint=None, chunk_size=None)
+        if n <= 4000
+        else None
+    )
     if here is not None:
         xr.testing.assert_identical(here, ds)
         print("  identical to the in-process run (whole campaign)")
@@ -125,7 +135,9 @@ def campaign(loop, p0s, n: int, out: Path) -> None:
         factors = draw_factors(params, n, 0, "lhs")
         f_nom = ds["nominal_bending_frequency"].values
         for s0 in (0, n // 2, n - m):
-            part = compute_samples(spec, targets, names, factors[s0 : s0 + m], p0s, ds["notch"].values.tolist(), f_nom, 2.0)
+            part = compute_samples(
+                spec, targets, names, factors[s0 : s0 + m], p0s, ds["notch"].values.tolist(), f_nom, 2.0
+            )
             for k in ("stable", "growth_rate", "growth_frequency", "notch_frequency", "gain_margin_db"):
                 np.testing.assert_array_equal(part[k], ds[k].values[s0 : s0 + m])
         print(f"  identical to samples {0}, {n // 2}, {n - m} + {m} recomputed in this process")

@@ -487,9 +487,15 @@ def run_grid(
                     chunks = _Chunks(done, fixed, max_chunk, timed=False)
                 else:
                     chunks = _Chunks(
-                        done, None, executor_max_chunk or max_chunk, timed=True, seconds=EXECUTOR_CHUNK_SECONDS
+                        done,
+                        None,
+                        executor_max_chunk or max_chunk,
+                        timed=True,
+                        seconds=EXECUTOR_CHUNK_SECONDS,
                     )
-                _run(pool, work, chunks, IN_FLIGHT_PER_WORKER * _worker_threads(pool), chunks.adaptive, finish)
+                _run(
+                    pool, work, chunks, IN_FLIGHT_PER_WORKER * _worker_threads(pool), chunks.adaptive, finish
+                )
         finally:
             bar.close()
     arrays = {k: (v.astype(str) if work.fields[k] in "UT" else v) for k, v in out.items()}

@@ -169,7 +169,9 @@ def test_local_cluster_with_a_killed_worker_and_a_resume_are_the_in_process_run(
         dask = flexlv.dispersions(
             LOOP, params, n, p0s, executor=client, checkpoint=ckpt, progress=progress, chunk_size=2, t_end=0.5
         )
-        resumed = flexlv.dispersions(LOOP, params, n, p0s, executor=client, checkpoint=ckpt, progress=False, t_end=0.5)
+        resumed = flexlv.dispersions(
+            LOOP, params, n, p0s, executor=client, checkpoint=ckpt, progress=False, t_end=0.5
+        )
     assert seen[-1] == n and resumed.attrs["resumed_samples"] == n
     xr.testing.assert_identical(dask, here)
     resumed.attrs["resumed_samples"] = 0

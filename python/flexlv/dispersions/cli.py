@@ -8,7 +8,7 @@ The configuration (every key but ``[parameters]`` optional)::
     sampling = "lhs"          # "lhs" (Latin hypercube) or "random"
     notches = ["none", "fixed", "adaptive"]
     t_end = 2.0               # s, length of the adaptive-notch simulation
-    chunk_size = 8            # samples per chunk
+    chunk_size = 64           # samples per chunk (default: sized by measured time)
     scheduler = ""            # a Dask scheduler address (tcp://host:port) to run on a cluster
 
     # flight points: thrusts in N ...

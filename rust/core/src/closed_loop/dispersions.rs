@@ -353,7 +353,7 @@ fn worst(z: &[(f64, f64)], fs: f64) -> (bool, f64, f64) {
 impl DispersionCase<'_> {
     fn check(&self, factors: &[f64]) -> CoreResult<usize> {
         let d = self.columns.len();
-        if d == 0 || factors.len() % d != 0 {
+        if d == 0 || !factors.len().is_multiple_of(d) {
             return Err(CoreError::InvalidInput {
                 name: "factors",
                 reason: "one row of one factor per column per sample",
