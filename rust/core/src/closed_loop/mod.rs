@@ -20,9 +20,12 @@
 //! * [`open_loop`] — the same loop broken at the actuator command, its frequency response, and
 //!   [`margins`]: rigid gain, phase and delay margins and the margins of every bending mode;
 //!   [`margins_sweep`] builds the operating points of a thrust sweep in the core, in parallel.
+//! * [`dispersions_batch`] — a chunk of Monte Carlo samples in one call: each sample's vehicle and
+//!   loop from its factors, then analysis, margins and the adaptive run at every thrust.
 
 mod config;
 mod defaults;
+mod dispersions;
 mod elastic;
 mod linear;
 mod margins;
@@ -37,11 +40,15 @@ pub use defaults::{
     default_forgetting, vehicle_defaults, LoopDefaults, VehicleDefaults, DEFAULT_LOOP,
     FS_PER_FIRST_MODE, MAX_BATCH, MAX_SAMPLES,
 };
+pub use dispersions::{
+    dispersions_batch, Dispersed, DispersionBatch, DispersionCase, LoopSettings, NotchOption,
+    NotchSetting,
+};
 pub use elastic::ElasticModel;
 pub use linear::{analyse, LinearAnalysis};
 pub use margins::{
-    elastic_modes, frequency_response, margins, margins_batch, LoopMargins, MarginCriteria,
-    ModeMargin, DEFAULT_CRITERIA,
+    elastic_modes, frequency_response, margins, margins_and_eigenvalues, margins_batch,
+    LoopMargins, MarginCriteria, ModeMargin, DEFAULT_CRITERIA,
 };
 pub use open_loop::{open_loop, open_loop_transfer, FrequencyResponse, LoopTransfer, OpenLoop};
 pub use plant::{Airframe, Layout};
