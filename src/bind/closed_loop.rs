@@ -861,7 +861,8 @@ fn loop_continuous_plant<'py>(
     let p = flexlv_core::closed_loop::plant::ContinuousPlant::new(
         &config.core.actuator,
         &airframe.core,
-    );
+    )
+    .map_err(CoreErrorPy)?;
     let n = p.dim();
     let a: Vec<f64> = (0..n * n).map(|q| p.a[(q / n, q % n)]).collect();
     let mut c = p.c_theta.clone();

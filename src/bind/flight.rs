@@ -2,16 +2,20 @@
 //! (`check_engine`, `check_slosh`, `check_aero`, `check_sensor`, `check_actuator`: the ranges live
 //! in the core), `flight_plant` returning `_core.FlightPlant` (A, B, C, D, named states and
 //! outputs) and `nulling_weights`. Parts arrive as typed objects (any object with the fields).
+use super::closed_loop::PyAirframe;
 use super::mat_to_array;
 use super::structure::PyRitzModel;
 use super::vehicle::PyVehicleStructure;
 use flexlv_core::flight::{
-    flight_plant as core_plant, nulling_weights as core_nulling, Actuator, Aerodynamics, Control,
-    Engine, FlightError, FlightPlant, FlightSetup, InputError, Sensor, SensorKind, SloshMode,
+    flight_plant as core_plant, loop_airframe, nulling_weights as core_nulling, rigid_pitch,
+    Actuator, Aerodynamics, Control, Engine, FlightError, FlightPlant, FlightSetup, InputError,
+    Sensor, SensorKind, SloshMode,
 };
+use flexlv_core::vehicle::Vehicle;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use std::sync::Arc;
 
 fn input_err(e: InputError) -> PyErr {
     PyValueError::new_err(e.to_string())
@@ -238,6 +242,73 @@ impl PyFlightPlant {
     }
 }
 
+/// The parts converted and checked (the ranges are the core's).
+struct Parts {
+    control: Control,
+    slosh: Vec<SloshMode>,
+    aero: Option<Aerodynamics>,
+    sensors: Vec<Sensor>,
+}
+
+fn parts(
+    engine_: Option<EngineArg>,
+    transverse_force: Option<TransverseForceArg>,
+    slosh_: Vec<SloshArg>,
+    aero_: Option<AeroArg>,
+    sensors: Vec<SensorArg>,
+) -> PyResult<Parts> {
+    let control = match (engine_, transverse_force) {
+        (Some(e), None) => Control::Engine(engine(&e)?),
+        (None, Some(t)) => Control::TransverseForce {
+            x: t.x,
+            force_per_rad: t.force_per_rad,
+        },
+        _ => {
+            return Err(PyValueError::new_err(
+                "flight_plant: give exactly one of engine and transverse_force",
+            ))
+        }
+    };
+    let slosh = slosh_
+        .iter()
+        .enumerate()
+        .map(|(k, s)| slosh(s, Some(k)))
+        .collect::<PyResult<_>>()?;
+    let aero = aero_.as_ref().map(aero).transpose()?;
+    let sensors = sensors
+        .iter()
+        .enumerate()
+        .map(|(k, s)| sensor(s, Some(k)))
+        .collect::<PyResult<_>>()?;
+    Ok(Parts {
+        control,
+        slosh,
+        aero,
+        sensors,
+    })
+}
+
+impl Parts {
+    fn setup<'a>(&'a self, thrust: f64, actuator: Actuator, damping: &'a [f64]) -> FlightSetup<'a> {
+        FlightSetup {
+            thrust,
+            control: self.control,
+            actuator,
+            slosh: &self.slosh,
+            aero: self.aero,
+            sensors: &self.sensors,
+            damping,
+        }
+    }
+}
+
+fn vehicle_of(structure: &PyVehicleStructure, ritz: Option<&PyRitzModel>) -> Arc<Vehicle> {
+    match ritz {
+        Some(r) => r.vehicle.clone(),
+        None => structure.inner.clone(),
+    }
+}
+
 /// The flight plant of `structure` (rigid, `ritz = None`) or of `ritz` (its vehicle's Ritz
 /// model), with the thrust `thrust` (N), `engine` or `transverse_force` (exactly one),
 /// `actuator`, `slosh`, `aero` (None: vacuum), `sensors` and modal `damping` (one per mode).
@@ -257,48 +328,62 @@ fn flight_plant(
     sensors: Vec<SensorArg>,
     damping: Vec<f64>,
 ) -> PyResult<PyFlightPlant> {
-    let control = match (engine_, transverse_force) {
-        (Some(e), None) => Control::Engine(engine(&e)?),
-        (None, Some(t)) => Control::TransverseForce {
-            x: t.x,
-            force_per_rad: t.force_per_rad,
-        },
-        _ => {
-            return Err(PyValueError::new_err(
-                "flight_plant: give exactly one of engine and transverse_force",
-            ))
-        }
-    };
     let act = actuator(&actuator_)?;
-    let sl: Vec<SloshMode> = slosh_
-        .iter()
-        .enumerate()
-        .map(|(k, s)| slosh(s, Some(k)))
-        .collect::<PyResult<_>>()?;
-    let ae = aero_.as_ref().map(aero).transpose()?;
-    let se: Vec<Sensor> = sensors
-        .iter()
-        .enumerate()
-        .map(|(k, s)| sensor(s, Some(k)))
-        .collect::<PyResult<_>>()?;
-    let vehicle = match ritz {
-        Some(r) => r.vehicle.clone(),
-        None => structure.inner.clone(),
-    };
-    let setup = FlightSetup {
-        thrust,
-        control,
-        actuator: act,
-        slosh: &sl,
-        aero: ae,
-        sensors: &se,
-        damping: &damping,
-    };
+    let pa = parts(engine_, transverse_force, slosh_, aero_, sensors)?;
+    let vehicle = vehicle_of(structure, ritz);
+    let setup = pa.setup(thrust, act, &damping);
     let r = ritz.map(|r| &r.inner);
     let p = py
         .detach(|| core_plant(&vehicle, r, &setup))
         .map_err(flight_err)?;
     Ok(PyFlightPlant { inner: p })
+}
+
+/// The flight plant as the pitch loop's airframe (docs/theory.md Eq. 9.21): driven by the
+/// engine angle δ and its acceleration δ̈, sensed by the blended attitude and rate (at least one
+/// sensor of each kind), the bending modes under the thrust as the modes the margins assess.
+#[pyfunction]
+#[pyo3(signature = (structure, ritz, thrust, engine_, transverse_force, slosh_, aero_, sensors, damping))]
+#[allow(clippy::too_many_arguments)]
+fn flight_airframe(
+    py: Python<'_>,
+    structure: &PyVehicleStructure,
+    ritz: Option<&PyRitzModel>,
+    thrust: f64,
+    engine_: Option<EngineArg>,
+    transverse_force: Option<TransverseForceArg>,
+    slosh_: Vec<SloshArg>,
+    aero_: Option<AeroArg>,
+    sensors: Vec<SensorArg>,
+    damping: Vec<f64>,
+) -> PyResult<PyAirframe> {
+    let pa = parts(engine_, transverse_force, slosh_, aero_, sensors)?;
+    let vehicle = vehicle_of(structure, ritz);
+    let setup = pa.setup(thrust, Actuator::Ideal, &damping);
+    let r = ritz.map(|r| &r.inner);
+    let core = py
+        .detach(|| loop_airframe(&vehicle, r, &setup))
+        .map_err(flight_err)?;
+    Ok(PyAirframe { core })
+}
+
+/// The rigid pitch of the flight point (docs/theory.md Eq. 9.24): the Eq. 18 coefficients
+/// `(a1..a6, b1, b2)` of the rigid vehicle with its thrust, control and aerodynamics.
+#[pyfunction]
+#[pyo3(signature = (structure, thrust, engine_, transverse_force, slosh_, aero_, sensors))]
+fn flight_rigid_pitch(
+    structure: &PyVehicleStructure,
+    thrust: f64,
+    engine_: Option<EngineArg>,
+    transverse_force: Option<TransverseForceArg>,
+    slosh_: Vec<SloshArg>,
+    aero_: Option<AeroArg>,
+    sensors: Vec<SensorArg>,
+) -> PyResult<([f64; 6], [f64; 2])> {
+    let pa = parts(engine_, transverse_force, slosh_, aero_, sensors)?;
+    let setup = pa.setup(thrust, Actuator::Ideal, &[]);
+    let r = rigid_pitch(&structure.inner, &setup).map_err(flight_err)?;
+    Ok((r.a, r.b))
 }
 
 /// The least-norm weights with sum 1 that null a mode whose slopes at the sensors are
@@ -313,6 +398,8 @@ fn nulling_weights<'py>(py: Python<'py>, slopes: Vec<f64>) -> PyResult<Bound<'py
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyFlightPlant>()?;
     m.add_function(wrap_pyfunction!(flight_plant, m)?)?;
+    m.add_function(wrap_pyfunction!(flight_airframe, m)?)?;
+    m.add_function(wrap_pyfunction!(flight_rigid_pitch, m)?)?;
     m.add_function(wrap_pyfunction!(nulling_weights, m)?)?;
     m.add_function(wrap_pyfunction!(check_engine, m)?)?;
     m.add_function(wrap_pyfunction!(check_slosh, m)?)?;

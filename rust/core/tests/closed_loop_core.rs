@@ -112,7 +112,8 @@ fn zoh_step_is_exact_against_fine_rk4() {
     let p = ContinuousPlant::new(
         &act,
         &Airframe::paper(&RigidPitch::default(), 2.0e5, Some(&el)).unwrap(),
-    );
+    )
+    .unwrap();
     let step = p.zoh(1e-3).unwrap();
     let mut x0 = vec![0.0; p.dim()];
     x0[0] = 0.01;
@@ -443,7 +444,7 @@ fn a_general_airframe_gives_the_paper_loop() {
 fn second_order_actuator_is_exact_and_respects_its_limits() {
     let act = Actuator::second_order(20.0, 0.6, f64::INFINITY, f64::INFINITY).unwrap();
     let rigid = RigidPitch::default();
-    let p = ContinuousPlant::new(&act, &Airframe::paper(&rigid, 2.0e5, None).unwrap());
+    let p = ContinuousPlant::new(&act, &Airframe::paper(&rigid, 2.0e5, None).unwrap()).unwrap();
     assert_eq!(p.dim(), 5);
     let step = p.zoh(1e-3).unwrap();
     let x0 = [0.01, -0.2, 0.003, 0.001, 0.0];

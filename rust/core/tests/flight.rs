@@ -5,8 +5,8 @@
 
 use flexlv_core::closed_loop::plant::{Airframe, ContinuousPlant};
 use flexlv_core::flight::{
-    flight_plant, nulling_weights, Actuator, Aerodynamics, Control, Engine, FlightError,
-    FlightSetup, RigidBody, Sensor, SensorKind, SloshMode,
+    flight_plant, loop_airframe, nulling_weights, rigid_pitch, Actuator, Aerodynamics, Control,
+    Engine, FlightError, FlightSetup, RigidBody, Sensor, SensorKind, SloshMode,
 };
 use flexlv_core::nalgebra::{Complex, DMatrix, DVector};
 use flexlv_core::pitch::{Actuator as PitchActuator, FlightCondition, RigidPitch};
@@ -257,7 +257,8 @@ fn the_papers_preset_is_the_existing_loop_plant() {
         let old = ContinuousPlant::new(
             &PitchActuator::new(tau, f64::INFINITY, f64::INFINITY).unwrap(),
             &Airframe::paper(&rigid, k, Some(&el)).unwrap(),
-        );
+        )
+        .unwrap();
         for w in [0.3, 3.0, 30.0, 300.0, 411.0, 1500.0, 6000.0] {
             let new = p.transfer(jw(w)).unwrap();
             let ref_ = existing_transfer(&old, jw(w));
@@ -359,4 +360,114 @@ fn inputs_out_of_range_are_named() {
     let light = Control::Engine(Engine::new(30.0, 0.0, 0.0, 0.0).unwrap());
     let e = flight_plant(&v, None, &setup(1e5, light, &s)).unwrap_err();
     assert!(msg(e).contains("must not sum to zero"));
+}
+
+fn second_order_loop_actuator(frequency_hz: f64, damping: f64) -> PitchActuator {
+    PitchActuator::with_dynamics(
+        flexlv_core::pitch::ActuatorDynamics::SecondOrder {
+            frequency_hz,
+            damping,
+        },
+        f64::INFINITY,
+        f64::INFINITY,
+    )
+    .unwrap()
+}
+
+#[test]
+fn the_loop_airframe_behind_the_loop_actuator_is_the_flight_plant() {
+    // Eq. 9.21-9.22: the loop's second-order actuator in front of the airframe (which takes δ
+    // and δ̈) gives the flight plant with the same actuator, matrix for matrix
+    let v = paper();
+    let ritz = VehicleRitz::new(&v, 4).unwrap();
+    let s = [attitude(3.0), rate(3.0), rate(6.0)];
+    let (f, z) = (8.0, 0.6);
+    let mut st = setup(
+        3.0e5,
+        Control::Engine(Engine::new(19.5, 200.0, 0.4, 80.0).unwrap()),
+        &s,
+    );
+    st.actuator = Actuator::SecondOrder {
+        omega: 2.0 * std::f64::consts::PI * f,
+        zeta: z,
+    };
+    st.damping = &[0.01, 0.01, 0.02, 0.02];
+    let fp = flight_plant(&v, Some(&ritz), &st).unwrap();
+    let af = loop_airframe(&v, Some(&ritz), &st).unwrap();
+    let p = ContinuousPlant::new(&second_order_loop_actuator(f, z), &af).unwrap();
+    assert_eq!(p.dim(), fp.dim());
+    let close = |x: f64, y: f64| (x - y).abs() <= 1e-10 * (1.0 + x.abs().max(y.abs()));
+    for i in 0..p.dim() {
+        for j in 0..p.dim() {
+            assert!(close(p.a[(i, j)], fp.a[(i, j)]), "A[{i},{j}]");
+        }
+        assert!(close(p.b[i], fp.b[i]), "B[{i}]");
+        assert!(close(p.c_theta[i], fp.c[(0, i)]), "C attitude [{i}]");
+        assert!(close(p.c_rate[i], fp.c[(1, i)]), "C rate [{i}]");
+    }
+    // the monitors: θ − θT is the bending slope the attitude sensor sees
+    assert_eq!(af.modes.len(), 4);
+    assert!(af.modes.windows(2).all(|w| w[0].0 <= w[1].0));
+    // the engine's reaction needs δ̈: a first-order actuator is refused, naming the actuator
+    let first = PitchActuator::with_dynamics(
+        flexlv_core::pitch::ActuatorDynamics::FirstOrder { tau: 0.01 },
+        1.0,
+        1.0,
+    )
+    .unwrap();
+    let err = ContinuousPlant::new(&first, &af).unwrap_err().to_string();
+    assert!(
+        err.contains("actuator") && err.contains("second-order"),
+        "{err}"
+    );
+    // the loop needs both kinds of sensor
+    let only = [attitude(3.0)];
+    let st1 = FlightSetup {
+        sensors: &only,
+        ..st
+    };
+    let err = loop_airframe(&v, Some(&ritz), &st1)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("rate sensor"), "{err}");
+}
+
+#[test]
+fn the_rigid_pitch_of_the_flight_point() {
+    // Eq. 9.24: at lift-off only the thrust moment T·l_g/I_v; at speed the short period of the
+    // aerodynamics, its unstable root the divergence of Eq. 9.13 as the speed grows
+    let v = paper();
+    let rb = RigidBody::of(&v);
+    let s = [attitude(3.0), rate(3.0)];
+    let st = setup(
+        3.0e5,
+        Control::Engine(Engine::new(19.5, 0.0, 0.0, 0.0).unwrap()),
+        &s,
+    );
+    let r = rigid_pitch(&v, &st).unwrap();
+    assert!((r.b[0] - 3.0e5 * (19.5 - rb.x_cg) / rb.inertia).abs() < 1e-12 * r.b[0]);
+    assert_eq!(r.a, [0.0, 0.0, 0.0, 0.0, 1.0, 0.0]);
+    assert_eq!(r.b[1], 0.0);
+    let zero = FlightSetup { thrust: 0.0, ..st };
+    assert!(rigid_pitch(&v, &zero)
+        .unwrap_err()
+        .to_string()
+        .contains("thrust"));
+    let aero = Aerodynamics::new(2e4, 1.0e5, 1.5, 3.0, 4.0, 0.0).unwrap();
+    let sa = FlightSetup {
+        aero: Some(aero),
+        ..st
+    };
+    let r = rigid_pitch(&v, &sa).unwrap();
+    let n_alpha = 2e4 * 1.5 * 3.0;
+    let a6 = n_alpha * (rb.x_cg - 4.0) / rb.inertia;
+    assert!((r.a[5] - a6).abs() < 1e-12 * a6);
+    // a3 -> 0 at high speed: the roots of s² − a3 s − a6 tend to ±√a6 (Eq. 9.13)
+    let a3 = r.a[2];
+    let root = 0.5 * (a3 + (a3 * a3 + 4.0 * a6).sqrt());
+    assert!(
+        (root / a6.sqrt() - 1.0).abs() < 1e-3,
+        "{root} {}",
+        a6.sqrt()
+    );
 }

@@ -164,8 +164,12 @@ pub struct LoopMargins {
 /// Open-loop elastic poles `(frequency [Hz], damping ratio)` of `[[0, I], [−K, −C]]`, one per
 /// mode (the upper half plane, sorted by frequency; a real pole pair gives frequency 0).
 pub fn elastic_modes(elastic: &ElasticModel) -> CoreResult<Vec<(f64, f64)>> {
-    let n = elastic.n_modes();
-    let (k, c) = (elastic.stiffness(), elastic.damping());
+    structural_modes(elastic.n_modes(), elastic.stiffness(), elastic.damping())
+}
+
+/// The poles `(frequency [Hz], damping ratio)` of `η̈ + C·η̇ + K·η = 0` (K, C row-major n×n), as
+/// [`elastic_modes`].
+pub fn structural_modes(n: usize, k: &[f64], c: &[f64]) -> CoreResult<Vec<(f64, f64)>> {
     let a = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| {
         if i < n {
             f64::from(u8::from(j == n + i))

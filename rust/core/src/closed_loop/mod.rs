@@ -40,8 +40,8 @@ pub use defaults::{
 pub use elastic::ElasticModel;
 pub use linear::{analyse, LinearAnalysis};
 pub use margins::{
-    elastic_modes, frequency_response, margins, margins_batch, LoopMargins, MarginCriteria,
-    ModeMargin, DEFAULT_CRITERIA,
+    elastic_modes, frequency_response, margins, margins_batch, structural_modes, LoopMargins,
+    MarginCriteria, ModeMargin, DEFAULT_CRITERIA,
 };
 pub use open_loop::{open_loop, open_loop_transfer, FrequencyResponse, LoopTransfer, OpenLoop};
 pub use plant::{Airframe, Layout};

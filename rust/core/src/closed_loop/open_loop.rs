@@ -223,7 +223,7 @@ pub fn open_loop(
 ) -> CoreResult<OpenLoop> {
     cfg.validate()?;
     let period = 1.0 / cfg.fs;
-    let p = ContinuousPlant::new(&cfg.actuator, airframe);
+    let p = ContinuousPlant::new(&cfg.actuator, airframe)?;
     let step = p.zoh(period)?;
     let np = step.n;
     let mut chain = Siso::identity();
@@ -434,7 +434,7 @@ pub fn open_loop_transfer(
         return Ok(None);
     }
     let period = 1.0 / cfg.fs;
-    let p = ContinuousPlant::new(&cfg.actuator, airframe);
+    let p = ContinuousPlant::new(&cfg.actuator, airframe)?;
     let step = p.zoh(period)?;
     let n = step.n;
     let ph = |i: usize, j: usize| step.phi[i * n + j];

@@ -80,6 +80,10 @@ pub struct Airframe {
     pub elastic: Option<ElasticModel>,
     /// state layout
     pub layout: Layout,
+    /// E (n, or empty for none): the effect of the effector's angular acceleration δ̈, as the
+    /// inertial reaction of a gimballed engine (`ẋa = A·xa + B·δ + E·δ̈`, docs/theory.md
+    /// Eq. 9.21); it needs a second-order actuator, whose δ̈ is a function of its state
+    pub b_accel: Vec<f64>,
 }
 
 fn bad(name: &'static str, reason: &'static str) -> CoreError {
@@ -158,7 +162,28 @@ impl Airframe {
             modes,
             elastic: None,
             layout: Layout::General,
+            b_accel: Vec::new(),
         })
+    }
+
+    /// The airframe with the acceleration input `E` (one value per airframe state): `ẋa = A·xa
+    /// + B·δ + E·δ̈` (docs/theory.md Eq. 9.21).
+    pub fn with_acceleration_input(mut self, e: Vec<f64>) -> CoreResult<Self> {
+        if e.len() != self.dim() {
+            return Err(bad(
+                "b_accel",
+                "the acceleration input needs one value per airframe state",
+            ));
+        }
+        if e.iter().any(|v| !v.is_finite()) {
+            return Err(bad("b_accel", "every entry must be finite"));
+        }
+        self.b_accel = if e.iter().all(|v| *v == 0.0) {
+            Vec::new()
+        } else {
+            e
+        };
+        Ok(self)
     }
 
     /// The structural modes `(frequency [Hz], damping ratio)` the margins assess: the given ones,
@@ -224,6 +249,7 @@ impl Airframe {
             modes: Vec::new(),
             elastic: elastic.cloned(),
             layout: Layout::RigidElastic { n_modes: nm },
+            b_accel: Vec::new(),
         })
     }
 
@@ -334,16 +360,22 @@ pub struct ContinuousPlant {
     pub actuator_states: usize,
     /// the airframe's layout
     pub layout: Layout,
+    /// the acceleration input's part of `a` and `b` (Eq. 9.22): `(E over the whole state, ω²,
+    /// 2ζω)`, removed again for the rate-limited ramp (δ̈ = 0 there)
+    accel: Option<(Vec<f64>, f64, f64)>,
 }
 
 impl ContinuousPlant {
-    /// The actuator in front of the airframe (docs/theory.md Eq. 6.20–6.21).
-    pub fn new(actuator: &Actuator, airframe: &Airframe) -> Self {
+    /// The actuator in front of the airframe (docs/theory.md Eq. 6.20–6.21); an airframe with an
+    /// acceleration input takes the second-order actuator's δ̈ = ω²(u − δ) − 2ζω·δ̇ (Eq. 9.22)
+    /// and refuses the first order (its δ̈ would need the command's derivative).
+    pub fn new(actuator: &Actuator, airframe: &Airframe) -> CoreResult<Self> {
         let na = actuator.states();
         let nf = airframe.dim();
         let n = na + nf;
         let mut a = DMatrix::<f64>::zeros(n, n);
         let mut b = vec![0.0; n];
+        let mut accel = None;
         match actuator.dynamics {
             ActuatorDynamics::FirstOrder { tau } => {
                 a[(DELTA, DELTA)] = -1.0 / tau;
@@ -358,7 +390,19 @@ impl ContinuousPlant {
                 a[(1, 0)] = -w * w;
                 a[(1, 1)] = -2.0 * damping * w;
                 b[1] = w * w;
+                if !airframe.b_accel.is_empty() {
+                    let mut e = vec![0.0; na];
+                    e.extend_from_slice(&airframe.b_accel);
+                    accel = Some((e, w * w, 2.0 * damping * w));
+                }
             }
+        }
+        if !airframe.b_accel.is_empty() && accel.is_none() {
+            return Err(bad(
+                "actuator",
+                "the airframe takes the effector's angular acceleration (an engine with mass or \
+                 inertia, tail-wags-dog): it needs a second-order actuator",
+            ));
         }
         for i in 0..nf {
             for j in 0..nf {
@@ -366,12 +410,19 @@ impl ContinuousPlant {
             }
             a[(na + i, DELTA)] = airframe.b[i];
         }
+        if let Some((e, w2, zw)) = &accel {
+            for i in na..n {
+                a[(i, DELTA)] -= w2 * e[i];
+                a[(i, DELTA + 1)] -= zw * e[i];
+                b[i] += w2 * e[i];
+            }
+        }
         let pad = |r: &[f64]| {
             let mut v = vec![0.0; na];
             v.extend_from_slice(r);
             v
         };
-        Self {
+        Ok(Self {
             a,
             b,
             c_theta: pad(&airframe.c_attitude),
@@ -381,7 +432,8 @@ impl ContinuousPlant {
             c_defl: pad(&airframe.c_deflection),
             actuator_states: na,
             layout: airframe.layout,
-        }
+            accel,
+        })
     }
 
     /// State dimension.
@@ -401,6 +453,13 @@ impl ContinuousPlant {
         for i in 0..self.actuator_states {
             for j in 0..a.ncols() {
                 a[(i, j)] = 0.0;
+            }
+        }
+        if let Some((e, w2, zw)) = &self.accel {
+            // at the rate limit δ̈ = 0: the reaction of Eq. 9.22 is off
+            for (i, ei) in e.iter().enumerate() {
+                a[(i, DELTA)] += w2 * ei;
+                a[(i, DELTA + 1)] += zw * ei;
             }
         }
         let mut b = vec![0.0; self.dim()];

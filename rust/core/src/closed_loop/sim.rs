@@ -219,7 +219,7 @@ impl ClosedLoop {
     pub fn new(cfg: LoopConfig, airframe: &Airframe) -> CoreResult<Self> {
         cfg.validate()?;
         let period = 1.0 / cfg.fs;
-        let p = ContinuousPlant::new(&cfg.actuator, airframe);
+        let p = ContinuousPlant::new(&cfg.actuator, airframe)?;
         let plant = PlantStepper::new(&p, period, cfg.rate_substeps)?;
         let mut observer_gain = [0.0; 3];
         let (fixed, adaptive, model) = match cfg.notch {
@@ -231,7 +231,7 @@ impl ClosedLoop {
             ),
             NotchMode::Adaptive(a) => {
                 let rigid =
-                    ContinuousPlant::new(&cfg.actuator, &Airframe::paper(&cfg.rigid, 0.0, None)?);
+                    ContinuousPlant::new(&cfg.actuator, &Airframe::paper(&cfg.rigid, 0.0, None)?)?;
                 let m = PlantStepper::new(&rigid, period, cfg.rate_substeps)?;
                 let theta = rigid.actuator_states;
                 observer_gain = observer_gain_for(&m.full, theta, cfg.observer_hz, period)?;

@@ -10,18 +10,21 @@
 //! | normal force from q̄, S, CNα at the centre of pressure | [`aero`] | Eq. 9.12–9.13 |
 //! | attitude and rate sensors, blends, the nulling blend | [`sensors`] | Eq. 9.19–9.20 |
 //! | the continuous state space A, B, C, D with named states | [`plant`] | Eq. 9.1–9.4, 9.16–9.18 |
+//! | the plant as the pitch loop's airframe, the rigid pitch of the flight point | [`airframe`] | Eq. 9.21–9.24 |
 //!
 //! Sign conventions (those of the paper's loop): x from the nose, aft positive; θ and every
 //! section rotation ψ nose up positive; a positive engine angle δ gives the vehicle the lateral
 //! force +T·δ at the gimbal and pitches the nose down.
 
 pub mod aero;
+pub mod airframe;
 pub mod engine;
 pub mod plant;
 pub mod sensors;
 pub mod slosh;
 
 pub use aero::Aerodynamics;
+pub use airframe::{loop_airframe, rigid_pitch};
 pub use engine::{Actuator, Control, Engine};
 pub use plant::{flight_plant, FlightPlant, FlightSetup, RigidBody};
 pub use sensors::{nulling_weights, Sensor, SensorKind};

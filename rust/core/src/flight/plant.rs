@@ -207,12 +207,193 @@ impl Shapes<'_> {
     }
 }
 
+/// The second-order system of Eq. 9.16 in the generalized coordinates, with the blended sensor
+/// rows: what the state space of [`flight_plant`] and the loop's airframe
+/// ([`super::airframe::loop_airframe`]) are both built from (one formula).
+#[derive(Debug, Clone)]
+pub(crate) struct Coordinates {
+    /// number of generalized coordinates (2 + modes + slosh)
+    pub nq: usize,
+    /// number of elastic modes
+    pub nm: usize,
+    /// number of slosh modes
+    pub ns: usize,
+    /// M (diagonal)
+    pub mass: Vec<f64>,
+    /// K
+    pub kq: DMatrix<f64>,
+    /// C
+    pub cq: DMatrix<f64>,
+    /// B_q (Eq. 9.8)
+    pub bq: Vec<f64>,
+    /// E_q (Eq. 9.10)
+    pub eq: Vec<f64>,
+    /// blended sensor rows over q, `(kind name, rotation row r, lateral row h)` (Eq. 9.19),
+    /// attitude first
+    pub sensors: Vec<(&'static str, Vec<f64>, Vec<f64>)>,
+    /// a = (T − D)/m
+    pub acc: f64,
+    /// m_v + Σ m_k
+    pub total_mass: f64,
+    /// the structure's rigid body
+    pub rb: RigidBody,
+}
+
 /// Builds the flight plant of `vehicle` with the Ritz model `ritz` (None: a rigid vehicle).
 pub fn flight_plant(
     vehicle: &Vehicle,
     ritz: Option<&VehicleRitz>,
     setup: &FlightSetup<'_>,
 ) -> FlightResult<FlightPlant> {
+    setup.actuator.validate()?;
+    let Coordinates {
+        nq,
+        nm,
+        ns,
+        mass,
+        kq,
+        cq,
+        bq,
+        eq,
+        sensors,
+        acc,
+        total_mass,
+        rb,
+    } = coordinates(vehicle, ritz, setup)?;
+    let _ = rb;
+    // the state space, Eq. 9.18
+    let has_reaction = eq.iter().any(|v| *v != 0.0);
+    if has_reaction && !matches!(setup.actuator, Actuator::SecondOrder { .. }) {
+        return Err(CoreError::InvalidInput {
+            name: "actuator",
+            reason: "the engine has mass or inertia: its reaction (tail-wags-dog) needs the \
+                     engine's angular acceleration, i.e. a second-order actuator",
+        }
+        .into());
+    }
+    let na = setup.actuator.n_states();
+    let n = na + 2 * nq;
+    let (p0, v0) = (na, na + nq);
+    let mut a = DMatrix::<f64>::zeros(n, n);
+    let mut b = vec![0.0; n];
+    for i in 0..nq {
+        a[(p0 + i, v0 + i)] = 1.0;
+        for j in 0..nq {
+            a[(v0 + i, p0 + j)] = -kq[(i, j)] / mass[i];
+            a[(v0 + i, v0 + j)] = -cq[(i, j)] / mass[i];
+        }
+    }
+    match setup.actuator {
+        Actuator::Ideal => {
+            for i in 0..nq {
+                b[v0 + i] = bq[i] / mass[i];
+            }
+        }
+        Actuator::FirstOrder { tau } => {
+            a[(0, 0)] = -1.0 / tau;
+            b[0] = 1.0 / tau;
+            for i in 0..nq {
+                a[(v0 + i, 0)] = bq[i] / mass[i];
+            }
+        }
+        Actuator::SecondOrder { omega, zeta } => {
+            let w2 = omega * omega;
+            a[(0, 1)] = 1.0;
+            a[(1, 0)] = -w2;
+            a[(1, 1)] = -2.0 * zeta * omega;
+            b[1] = w2;
+            for i in 0..nq {
+                a[(v0 + i, 0)] = (bq[i] - w2 * eq[i]) / mass[i];
+                a[(v0 + i, 1)] = -2.0 * zeta * omega * eq[i] / mass[i];
+                b[v0 + i] = w2 * eq[i] / mass[i];
+            }
+        }
+    }
+
+    // blended sensors, Eq. 9.19
+    let mut outputs = Vec::new();
+    let mut rows: Vec<Vec<f64>> = Vec::new();
+    for (name, rot, _) in &sensors {
+        let mut row = vec![0.0; n];
+        let off = if *name == SensorKind::Attitude.name() {
+            p0
+        } else {
+            v0
+        };
+        row[off..off + nq].copy_from_slice(rot);
+        outputs.push(*name);
+        rows.push(row);
+    }
+    let c = DMatrix::<f64>::from_fn(rows.len(), n, |i, j| rows[i][j]);
+
+    let mut names: Vec<String> = match setup.actuator {
+        Actuator::Ideal => vec![],
+        Actuator::FirstOrder { .. } => vec!["delta".into()],
+        Actuator::SecondOrder { .. } => vec!["delta".into(), "delta_rate".into()],
+    };
+    let mut coords: Vec<String> = vec!["z".into(), "theta".into()];
+    coords.extend((1..=nm).map(|i| format!("eta{i}")));
+    coords.extend((1..=ns).map(|k| format!("slosh{k}")));
+    names.extend(coords.iter().cloned());
+    names.extend(coords.iter().map(|c| format!("{c}_rate")));
+
+    Ok(FlightPlant {
+        a,
+        b,
+        d: vec![0.0; c.nrows()],
+        c,
+        states: names,
+        outputs,
+        n_actuator: na,
+        n_modes: nm,
+        n_slosh: ns,
+        axial_acceleration: acc,
+        total_mass,
+        rigid: rb,
+    })
+}
+
+/// ΔG of Eq. 9.6: `∫_{x_g}^{L} Φ′ᵢΦ′ⱼ dx` (row-major N×N), by Gauss–Legendre between the
+/// stations (the slope may kink at a joint).
+fn slope_product_aft(vehicle: &Vehicle, shapes: &Shapes<'_>, x_g: f64) -> Vec<f64> {
+    let n = shapes.n();
+    let mut out = vec![0.0; n * n];
+    let (len, xg) = (vehicle.length, x_g / vehicle.length);
+    if n == 0 || xg >= 1.0 {
+        return out;
+    }
+    let lam_max = shapes
+        .ritz
+        .map_or(0.0, |r| r.modes.lam.iter().cloned().fold(0.0, f64::max));
+    let r_max = vehicle.pieces.iter().map(|p| p.r).fold(1.0, f64::max);
+    let mut cuts: Vec<f64> = vehicle
+        .stations
+        .iter()
+        .map(|s| s.x)
+        .filter(|&x| x > xg && x < 1.0)
+        .collect();
+    cuts.insert(0, xg);
+    cuts.push(1.0);
+    for w in cuts.windows(2) {
+        let (lo, hi) = (w[0], w[1]);
+        for (s, wt) in crate::vehicle::quadrature::segment_rule(hi - lo, lam_max * r_max) {
+            let d = shapes.at((lo + s) * len, 1);
+            for i in 0..n {
+                for j in 0..n {
+                    out[i * n + j] += wt * len * d[i] * d[j];
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The generalized-coordinate system of Eq. 9.2–9.16 and the sensor blends of Eq. 9.19.
+pub(crate) fn coordinates(
+    vehicle: &Vehicle,
+    ritz: Option<&VehicleRitz>,
+    setup: &FlightSetup<'_>,
+) -> FlightResult<Coordinates> {
     let t = super::check(
         "plant",
         None,
@@ -221,7 +402,6 @@ pub fn flight_plant(
         (0.0..=MAX_THRUST).contains(&setup.thrust),
         "0 <= thrust <= 1e10 N",
     )?;
-    setup.actuator.validate()?;
     let len = vehicle.length;
     let rb = RigidBody::of(vehicle);
     let shapes = Shapes {
@@ -385,59 +565,8 @@ pub fn flight_plant(
             kq[(ie + j, ith)] -= f * p;
         }
     }
-
-    // the state space, Eq. 9.18
-    let has_reaction = eq.iter().any(|v| *v != 0.0);
-    if has_reaction && !matches!(setup.actuator, Actuator::SecondOrder { .. }) {
-        return Err(CoreError::InvalidInput {
-            name: "actuator",
-            reason: "the engine has mass or inertia: its reaction (tail-wags-dog) needs the \
-                     engine's angular acceleration, i.e. a second-order actuator",
-        }
-        .into());
-    }
-    let na = setup.actuator.n_states();
-    let n = na + 2 * nq;
-    let (p0, v0) = (na, na + nq);
-    let mut a = DMatrix::<f64>::zeros(n, n);
-    let mut b = vec![0.0; n];
-    for i in 0..nq {
-        a[(p0 + i, v0 + i)] = 1.0;
-        for j in 0..nq {
-            a[(v0 + i, p0 + j)] = -kq[(i, j)] / mass[i];
-            a[(v0 + i, v0 + j)] = -cq[(i, j)] / mass[i];
-        }
-    }
-    match setup.actuator {
-        Actuator::Ideal => {
-            for i in 0..nq {
-                b[v0 + i] = bq[i] / mass[i];
-            }
-        }
-        Actuator::FirstOrder { tau } => {
-            a[(0, 0)] = -1.0 / tau;
-            b[0] = 1.0 / tau;
-            for i in 0..nq {
-                a[(v0 + i, 0)] = bq[i] / mass[i];
-            }
-        }
-        Actuator::SecondOrder { omega, zeta } => {
-            let w2 = omega * omega;
-            a[(0, 1)] = 1.0;
-            a[(1, 0)] = -w2;
-            a[(1, 1)] = -2.0 * zeta * omega;
-            b[1] = w2;
-            for i in 0..nq {
-                a[(v0 + i, 0)] = (bq[i] - w2 * eq[i]) / mass[i];
-                a[(v0 + i, 1)] = -2.0 * zeta * omega * eq[i] / mass[i];
-                b[v0 + i] = w2 * eq[i] / mass[i];
-            }
-        }
-    }
-
     // blended sensors, Eq. 9.19
-    let mut outputs = Vec::new();
-    let mut rows: Vec<Vec<f64>> = Vec::new();
+    let mut blends = Vec::new();
     for kind in [SensorKind::Attitude, SensorKind::Rate] {
         let of_kind: Vec<&Sensor> = setup.sensors.iter().filter(|s| s.kind == kind).collect();
         if of_kind.is_empty() {
@@ -459,76 +588,29 @@ pub fn flight_plant(
             }
             .into());
         }
-        let mut row = vec![0.0; n];
-        let off = if kind == SensorKind::Attitude { p0 } else { v0 };
+        let (mut rot, mut lat) = (vec![0.0; nq], vec![0.0; nq]);
         for s in of_kind {
             for (j, v) in r(s.x).into_iter().enumerate() {
-                row[off + j] += s.weight / sw * v;
+                rot[j] += s.weight / sw * v;
+            }
+            for (j, v) in h(s.x).into_iter().enumerate() {
+                lat[j] += s.weight / sw * v;
             }
         }
-        outputs.push(kind.name());
-        rows.push(row);
+        blends.push((kind.name(), rot, lat));
     }
-    let c = DMatrix::<f64>::from_fn(rows.len(), n, |i, j| rows[i][j]);
-
-    let mut names: Vec<String> = match setup.actuator {
-        Actuator::Ideal => vec![],
-        Actuator::FirstOrder { .. } => vec!["delta".into()],
-        Actuator::SecondOrder { .. } => vec!["delta".into(), "delta_rate".into()],
-    };
-    let mut coords: Vec<String> = vec!["z".into(), "theta".into()];
-    coords.extend((1..=nm).map(|i| format!("eta{i}")));
-    coords.extend((1..=ns).map(|k| format!("slosh{k}")));
-    names.extend(coords.iter().cloned());
-    names.extend(coords.iter().map(|c| format!("{c}_rate")));
-
-    Ok(FlightPlant {
-        a,
-        b,
-        d: vec![0.0; c.nrows()],
-        c,
-        states: names,
-        outputs,
-        n_actuator: na,
-        n_modes: nm,
-        n_slosh: ns,
-        axial_acceleration: acc,
+    Ok(Coordinates {
+        nq,
+        nm,
+        ns,
+        mass,
+        kq,
+        cq,
+        bq,
+        eq,
+        sensors: blends,
+        acc,
         total_mass,
-        rigid: rb,
+        rb,
     })
-}
-
-/// ΔG of Eq. 9.6: `∫_{x_g}^{L} Φ′ᵢΦ′ⱼ dx` (row-major N×N), by Gauss–Legendre between the
-/// stations (the slope may kink at a joint).
-fn slope_product_aft(vehicle: &Vehicle, shapes: &Shapes<'_>, x_g: f64) -> Vec<f64> {
-    let n = shapes.n();
-    let mut out = vec![0.0; n * n];
-    let (len, xg) = (vehicle.length, x_g / vehicle.length);
-    if n == 0 || xg >= 1.0 {
-        return out;
-    }
-    let lam_max = shapes
-        .ritz
-        .map_or(0.0, |r| r.modes.lam.iter().cloned().fold(0.0, f64::max));
-    let r_max = vehicle.pieces.iter().map(|p| p.r).fold(1.0, f64::max);
-    let mut cuts: Vec<f64> = vehicle
-        .stations
-        .iter()
-        .map(|s| s.x)
-        .filter(|&x| x > xg && x < 1.0)
-        .collect();
-    cuts.insert(0, xg);
-    cuts.push(1.0);
-    for w in cuts.windows(2) {
-        let (lo, hi) = (w[0], w[1]);
-        for (s, wt) in crate::vehicle::quadrature::segment_rule(hi - lo, lam_max * r_max) {
-            let d = shapes.at((lo + s) * len, 1);
-            for i in 0..n {
-                for j in 0..n {
-                    out[i * n + j] += wt * len * d[i] * d[j];
-                }
-            }
-        }
-    }
-    out
 }

@@ -1,0 +1,141 @@
+//! The flight plant as the pitch loop's airframe, and the rigid pitch of the flight point
+//! (docs/theory.md §9.7, Eq. 9.21–9.24).
+//!
+//! The loop ([`crate::closed_loop`]) puts its own actuator (with its rate and deflection limits)
+//! in front of any airframe driven by the effector angle δ. The flight plant of Eq. 9.16 is
+//! driven by δ and, through the engine's reaction, by δ̈; with the generalized coordinates q and
+//! the ideal actuator (δ the input) it is the airframe
+//!
+//! ```text
+//! xa = [q, q̇],   ẋa = [0 I; −M⁻¹K −M⁻¹C]·xa + [0; M⁻¹B_q]·δ + [0; M⁻¹E_q]·δ̈      Eq. 9.21
+//! θT = [r̄_att, 0]·xa,   θ̇T = [0, r̄_rate]·xa                                         Eq. 9.19
+//! θ = e_θ·xa,   θb = θ − θT,   deflection = [h̄_att,η, 0]·xa                          monitors
+//! ```
+//! (r̄, h̄ the blended rotation and lateral rows of each sensor kind). The loop's second-order
+//! actuator supplies δ̈ = ω²(u − δ) − 2ζω·δ̇ (Eq. 9.22, in [`crate::closed_loop::plant`]). The
+//! structural modes the margins assess are the bending poles of the elastic block of K and C
+//! (Eq. 9.23): the vehicle's modes under the thrust at the flight point.
+//!
+//! The rigid pitch of the flight point (Eq. 18 in α and q, Eq. 9.24) designs the controller and
+//! drives the adaptive notch's onboard model:
+//!
+//! ```text
+//! a1 = a3 = −(N_α + T − D)/(m V),  a2 = −a6,  a6 = N_α (x_G − x_cp)/I_v,  a4 = 0,  a5 = 1
+//! b1 = T l_g / I_v   (engine; k (x_f − x_G)/I_v for the transverse force)
+//! b2 = −T/(m V)      (−k/(m V));   V = 0 or vacuum: a3 = a6 = b2 = 0 (lift-off, Eq. 6.23)
+//! ```
+
+use super::engine::{Actuator, Control};
+use super::plant::{coordinates, Coordinates, FlightSetup};
+use super::{FlightError, FlightResult};
+use crate::closed_loop::{structural_modes, Airframe};
+use crate::error::CoreError;
+use crate::pitch::RigidPitch;
+use crate::vehicle::{Vehicle, VehicleRitz};
+
+fn refuse(name: &'static str, reason: &'static str) -> FlightError {
+    CoreError::InvalidInput { name, reason }.into()
+}
+
+/// The loop's airframe of the flight plant of `vehicle` (`ritz = None`: rigid) with the parts of
+/// `setup` (its actuator is ignored: the loop's goes in front), Eq. 9.21. The sensors must hold
+/// at least one attitude and one rate sensor (the loop feeds back both).
+pub fn loop_airframe(
+    vehicle: &Vehicle,
+    ritz: Option<&VehicleRitz>,
+    setup: &FlightSetup<'_>,
+) -> FlightResult<Airframe> {
+    let ideal = FlightSetup {
+        actuator: Actuator::Ideal,
+        ..*setup
+    };
+    let Coordinates {
+        nq,
+        nm,
+        mass,
+        kq,
+        cq,
+        bq,
+        eq,
+        sensors,
+        ..
+    } = coordinates(vehicle, ritz, &ideal)?;
+    let row = |kind: &str| sensors.iter().find(|(k, _, _)| *k == kind);
+    let (Some(att), Some(rate)) = (row("attitude"), row("rate")) else {
+        return Err(refuse(
+            "sensors",
+            "the loop needs at least one attitude and one rate sensor",
+        ));
+    };
+    let n = 2 * nq;
+    let mut a = vec![0.0; n * n];
+    let (mut b, mut e) = (vec![0.0; n], vec![0.0; n]);
+    for i in 0..nq {
+        a[i * n + nq + i] = 1.0;
+        for j in 0..nq {
+            a[(nq + i) * n + j] = -kq[(i, j)] / mass[i];
+            a[(nq + i) * n + nq + j] = -cq[(i, j)] / mass[i];
+        }
+        b[nq + i] = bq[i] / mass[i];
+        e[nq + i] = eq[i] / mass[i];
+    }
+    let (mut c_att, mut c_rate) = (vec![0.0; n], vec![0.0; n]);
+    c_att[..nq].copy_from_slice(&att.1);
+    c_rate[nq..].copy_from_slice(&rate.1);
+    let mut c_theta = vec![0.0; n];
+    c_theta[1] = 1.0;
+    let c_slope: Vec<f64> = c_theta.iter().zip(&c_att).map(|(t, s)| t - s).collect();
+    let mut c_defl = vec![0.0; n];
+    c_defl[2..2 + nm].copy_from_slice(&att.2[2..2 + nm]);
+    // the bending modes under the thrust: the elastic block of K and C (unit modal masses)
+    let k_e: Vec<f64> = (0..nm * nm).map(|q| kq[(2 + q / nm, 2 + q % nm)]).collect();
+    let c_e: Vec<f64> = (0..nm * nm).map(|q| cq[(2 + q / nm, 2 + q % nm)]).collect();
+    let modes = if nm > 0 {
+        structural_modes(nm, &k_e, &c_e)?
+    } else {
+        Vec::new()
+    };
+    Ok(
+        Airframe::new(n, &a, b, c_att, c_rate, c_theta, c_slope, c_defl, modes)?
+            .with_acceleration_input(e)?,
+    )
+}
+
+/// The rigid pitch (Eq. 18 coefficients) of the flight point of `setup` for `vehicle`, Eq. 9.24.
+pub fn rigid_pitch(vehicle: &Vehicle, setup: &FlightSetup<'_>) -> FlightResult<RigidPitch> {
+    let ideal = FlightSetup {
+        actuator: Actuator::Ideal,
+        slosh: setup.slosh,
+        damping: &[],
+        ..*setup
+    };
+    let c = coordinates(vehicle, None, &ideal)?;
+    let (m, iv, xg) = (c.total_mass, c.rb.inertia, c.rb.x_cg);
+    let t = setup.thrust;
+    let (force, arm) = match setup.control {
+        Control::Engine(e) => (t, e.x_gimbal - xg),
+        Control::TransverseForce { x, force_per_rad } => (force_per_rad, x - xg),
+    };
+    let b1 = force * arm / iv;
+    if b1 == 0.0 || !b1.is_finite() {
+        return Err(refuse(
+            "thrust",
+            "the control moment is zero (a gimballed engine needs thrust > 0 N, a transverse \
+             force an arm from the centre of mass): the loop cannot act on the pitch",
+        ));
+    }
+    let (mut a3, mut a6, mut b2) = (0.0, 0.0, 0.0);
+    if let Some(ae) = &setup.aero {
+        if ae.speed > 0.0 {
+            let n_alpha = ae.normal_force_slope();
+            let thrust_normal = match setup.control {
+                Control::Engine(_) => t - ae.drag(),
+                Control::TransverseForce { .. } => 0.0,
+            };
+            a3 = -(n_alpha + thrust_normal) / (m * ae.speed);
+            a6 = n_alpha * (xg - ae.x_cp) / iv;
+            b2 = -force / (m * ae.speed);
+        }
+    }
+    Ok(RigidPitch::new([a3, -a6, a3, 0.0, 1.0, a6], [b1, b2])?)
+}
