@@ -538,6 +538,8 @@ def loop_defaults() -> LoopDefaults: ...
 class VehicleLoopDefaults:
     fs: float
     bandwidth: float
+    rolloff_hz: float
+    notch_bandwidth: float
     estimator_band_low: float
     estimator_band_high: float
     estimator_highpass_hz: float
@@ -876,6 +878,26 @@ def flight_plant(
     sensors: Sequence[_SensorLike],
     damping: Sequence[float],
 ) -> FlightPlant: ...
+def flight_airframe(
+    structure: VehicleStructure,
+    ritz: RitzModel | None,
+    thrust: float,
+    engine_: _EngineLike | None,
+    transverse_force: _TransverseForceLike | None,
+    slosh_: Sequence[_SloshLike],
+    aero_: _AeroLike | None,
+    sensors: Sequence[_SensorLike],
+    damping: Sequence[float],
+) -> Airframe: ...
+def flight_rigid_pitch(
+    structure: VehicleStructure,
+    thrust: float,
+    engine_: _EngineLike | None,
+    transverse_force: _TransverseForceLike | None,
+    slosh_: Sequence[_SloshLike],
+    aero_: _AeroLike | None,
+    sensors: Sequence[_SensorLike],
+) -> tuple[list[float], list[float]]: ...
 def nulling_weights(slopes: Sequence[float]) -> NDArray[np.float64]: ...
 
 # --- direction control and pulsating thrust (src/bind/pulsating.rs) ----------------------

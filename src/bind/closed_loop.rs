@@ -319,6 +319,8 @@ fn loop_defaults() -> PyLoopDefaults {
 pub struct PyVehicleLoopDefaults {
     fs: f64,
     bandwidth: f64,
+    rolloff_hz: f64,
+    notch_bandwidth: f64,
     estimator_band_low: f64,
     estimator_band_high: f64,
     estimator_highpass_hz: f64,
@@ -332,6 +334,8 @@ fn loop_vehicle_defaults(first_mode_hz: f64) -> PyCoreResult<PyVehicleLoopDefaul
     Ok(PyVehicleLoopDefaults {
         fs: v.fs,
         bandwidth: v.bandwidth,
+        rolloff_hz: v.rolloff_hz,
+        notch_bandwidth: v.notch_bandwidth,
         estimator_band_low: v.estimator_band_low,
         estimator_band_high: v.estimator_band_high,
         estimator_highpass_hz: v.estimator_highpass_hz,

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 from collections import OrderedDict
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from types import MappingProxyType
 from typing import Any
 
@@ -26,6 +26,7 @@ import numpy as np
 
 from flexlv import _core
 from flexlv.control._params import flag, integer, real
+from flexlv.control.flight_loop import FlightParts, sensor_station
 from flexlv.control.margins import LoopMargins, criteria_or_default
 from flexlv.control.operating_point import OperatingPoint, PlantGuard
 from flexlv.control.parts import (
@@ -47,6 +48,7 @@ from flexlv.control.parts import (
 from flexlv.control.pitch import RigidPitch
 from flexlv.control.response import LinearAnalysis, readonly, worst_bending
 from flexlv.dynamics.modal import ElasticModel
+from flexlv.flight.parts import Aerodynamics, Engine, Sensor, SloshMode, TransverseForce
 
 __all__ = ["PitchLoop", "DEFAULT_LOOP", "SETTINGS"]
 
@@ -121,6 +123,18 @@ _ACTUATOR, _IMU, _TAIL_FORCE, _FILTERS = Actuator(), Imu(), TailForce(), FilterC
 _VEHICLE_API = ("elastic_model", "length", "mass", "x_imu", "x_force", "critical_thrust")
 
 
+def _first_bending(airframe) -> float:
+    """The first bending frequency [Hz] of a flight airframe at its thrust (the notch's default
+    centre with flight parts)."""
+    for f, _ in airframe.modes:
+        if f > 0:
+            return float(f)
+    raise ValueError(
+        "the flight plant at this thrust has no oscillating bending mode (all diverged); allowed: "
+        "a thrust below the critical thrust, or a notch centre given as notch_f0"
+    )
+
+
 def notch_kind(notch) -> str | None:
     """``notch`` checked: ``"adaptive"``, ``"fixed"`` or None."""
     if notch is not None and not isinstance(notch, str):
@@ -182,10 +196,27 @@ class PitchLoop:
         ``elastic(p0 [N]) -> ElasticModel`` replacing the vehicle's model.
     divergence_bound : float
         |θb| [rad] at which a run stops and reports divergence.
+    engine : flexlv.Engine or None
+        The gimballed engine (thrust along its axis, tail-wags-dog; theory §9.2-9.3). None: the
+        paper's transverse force of ``effector``. An engine with mass or inertia needs a
+        :class:`SecondOrderActuator` (its reaction follows the engine's angular acceleration).
+    slosh : sequence of flexlv.SloshMode
+        Slosh pendulums (``()``: none; theory §9.5).
+    aero : flexlv.Aerodynamics or None
+        The flight condition's aerodynamics (None: vacuum, or lift-off at speed 0; theory §9.4).
+    sensors : sequence of flexlv.Sensor
+        Attitude and rate sensors, blended per kind (at least one of each). Default: one
+        attitude and one rate sensor at ``sensor.x`` if given, else at the vehicle's ``x_imu`` if
+        the vehicle was given one, else just aft of its nose segment
+        (:func:`flexlv.control.flight_loop.sensor_station`, theory Eq. 9.25).
+    thrust : float or None
+        The flight point's thrust [N], required with any flight part: its rigid pitch
+        (theory Eq. 9.24) designs the gains and is the adaptive notch's onboard model.
 
-    The flight loop adds its parts by name beside these (the engine, slosh modes, aerodynamics
-    and several sensors), with a plant builder that hands the core any continuous single-input
-    airframe (:class:`flexlv._core.Airframe`).
+    With any of ``engine``, ``slosh``, ``aero``, ``sensors`` given the loop's plant at a thrust is
+    the flight plant (:func:`flexlv.flight.plant`'s formula, theory Eq. 9.21) behind the loop's
+    actuator; ``rigid`` and ``elastic`` are then derived, not given. Without them the loop is the
+    paper's.
     """
 
     def __init__(
@@ -203,8 +234,18 @@ class PitchLoop:
         damping=LOOP_DEFAULTS.damping,
         elastic: Callable[[float], ElasticModel] | None = None,
         divergence_bound: float = LOOP_DEFAULTS.divergence_bound,
+        engine: Engine | None = None,
+        slosh: Sequence[SloshMode] = (),
+        aero: Aerodynamics | None = None,
+        sensors: Sequence[Sensor] | FromVehicle = FROM_VEHICLE,
+        thrust: float | None = None,
     ):
         self._args = dict(
+            engine=engine,
+            slosh=slosh,
+            aero=aero,
+            sensors=sensors,
+            thrust=thrust,
             vehicle=vehicle,
             controller=controller,
             actuator=actuator,
@@ -256,6 +297,40 @@ class PitchLoop:
         else:
             x_imu = None if x_imu is FROM_VEHICLE else x_imu
             x_force = None if x_force is FROM_VEHICLE else x_force
+        flying = engine is not None or aero is not None or sensors is not FROM_VEHICLE
+        if not flying and not (isinstance(slosh, (tuple, list)) and len(slosh) == 0):
+            flying = True
+        self.flight: FlightParts | None = None
+        if flying:
+            from flexlv.dynamics.vehicle import Vehicle
+
+            if not isinstance(vehicle, Vehicle):
+                raise TypeError(
+                    "the flight parts (engine, slosh, aero, sensors) need a flexlv.Vehicle, got "
+                    f"{type(vehicle).__name__}"
+                )
+            if elastic is not None or rigid is not None:
+                raise ValueError(
+                    "with flight parts the elastic and rigid models are the flight plant's; "
+                    "allowed: elastic=None and rigid=None"
+                )
+            if thrust is None:
+                raise ValueError(
+                    "thrust (N) is required with flight parts: the flight point whose rigid pitch "
+                    "designs the gains; allowed: 0 < thrust <= 1e10 N"
+                )
+            design = real("thrust", thrust, lo=0.0, hi=1e10, open_lo=True, allowed="0 < thrust <= 1e10 N")
+            if sensor.x is FROM_VEHICLE:
+                x_imu = sensor_station(vehicle)
+            if sensors is FROM_VEHICLE:
+                sensors = [Sensor("attitude", x_imu), Sensor("rate", x_imu)]  # type: ignore[arg-type]
+            tf = None if engine is not None else TransverseForce(x_force, effector.force_per_rad)  # type: ignore[arg-type]
+            self.flight = FlightParts.build(engine, tf, slosh, aero, sensors, design)
+        elif thrust is not None:
+            raise ValueError(
+                "thrust sets the flight point of the flight parts; allowed: thrust=None without "
+                "engine, slosh, aero and sensors"
+            )
         self.sensor = Imu(x=FROM_VEHICLE if x_imu is None else x_imu)
         self.effector = TailForce(effector.force_per_rad, FROM_VEHICLE if x_force is None else x_force)
         self._cache: OrderedDict = OrderedDict()
@@ -267,7 +342,9 @@ class PitchLoop:
         vd = _core.loop_vehicle_defaults(self.first_mode_hz)
         self.fs = vd.fs if fs is FROM_VEHICLE else real("fs", fs, lo=1.0, hi=1e6, allowed="1 <= fs <= 1e6 Hz")
         # the rigid model
-        if rigid is None:
+        if self.flight is not None:
+            rigid = self.flight.rigid(vehicle)
+        elif rigid is None:
             if vehicle is not None:
                 rigid = RigidPitch.representative(
                     vehicle.mass / vehicle.length,
@@ -308,10 +385,13 @@ class PitchLoop:
             hold_level=est.hold_level,
         )
         n = filters.notch
+        ro = filters.rolloff
+        if ro is not None and ro.frequency is FROM_VEHICLE:
+            ro = Rolloff(vd.rolloff_hz, ro.damping)
         self.filters = FilterChain(
-            rolloff=filters.rolloff,
+            rolloff=ro,
             notch=Notch(
-                n.bandwidth,
+                vd.notch_bandwidth if n.bandwidth is FROM_VEHICLE else n.bandwidth,
                 n.f0,
                 _core.loop_default_forgetting(float(est.band_low), self.fs)  # type: ignore[arg-type]
                 if n.forgetting is FROM_VEHICLE
@@ -357,7 +437,7 @@ class PitchLoop:
 
     @property
     def rolloff_hz(self) -> float | None:
-        return None if self.filters.rolloff is None else self.filters.rolloff.frequency
+        return None if self.filters.rolloff is None else float(self.filters.rolloff.frequency)  # type: ignore[arg-type]
 
     @property
     def rolloff_damping(self) -> float:
@@ -366,7 +446,7 @@ class PitchLoop:
 
     @property
     def notch_bandwidth(self) -> float:
-        return self.filters.notch.bandwidth
+        return float(self.filters.notch.bandwidth)  # type: ignore[arg-type]
 
     @property
     def notch_f0(self) -> float | None:
@@ -451,10 +531,10 @@ class PitchLoop:
         rolloff = (
             None
             if "rolloff_hz" in s and s["rolloff_hz"] is None
-            else Rolloff(get("rolloff_hz", d["rolloff_hz"]), get("rolloff_damping", d["rolloff_damping"]))
+            else Rolloff(get("rolloff_hz", FROM_VEHICLE), get("rolloff_damping", d["rolloff_damping"]))
         )
         notch = Notch(
-            bandwidth=get("notch_bandwidth", d["notch_bandwidth"]),
+            bandwidth=get("notch_bandwidth", FROM_VEHICLE),
             f0=get("notch_f0", FROM_VEHICLE),
             forgetting=get("forgetting", FROM_VEHICLE),
         )
@@ -528,12 +608,19 @@ class PitchLoop:
 
     def min_frequency(self) -> float:
         """Half the lowest bending frequency at P0 = 0, Hz: the default boundary between the rigid
-        and the bending modes of the closed loop."""
+        and the bending modes of the closed loop (with slosh modes: raised above them,
+        :meth:`FlightParts.min_frequency`)."""
+        if self.flight is not None:
+            return self.flight.min_frequency(self.vehicle, self.first_mode_hz)
         return 0.5 * self.first_mode_hz
 
     def airframe(self, p0: float, elastic: bool = True) -> _core.Airframe:
-        """The paper's airframe at the thrust ``p0`` [N]: the continuous plant from the effector
-        angle to the sensed attitude and rate (``elastic=False``: the rigid airframe)."""
+        """The loop's airframe at the thrust ``p0`` [N]: the continuous plant from the effector
+        angle to the sensed attitude and rate (``elastic=False``: the rigid airframe). With
+        flight parts the flight plant (theory Eq. 9.21), else the paper's (Eq. 6.21)."""
+        if self.flight is not None:
+            with PlantGuard("p0", p0):
+                return self.flight.airframe(self.vehicle, p0, self.n_modes, self.damping, elastic)
         em = self.elastic_model(p0) if elastic else None
         return _core.Airframe.paper(
             list(self.rigid.a), list(self.rigid.b), self.force_per_rad, em.args() if em is not None else None
@@ -588,6 +675,8 @@ class PitchLoop:
             if notch_frequency is None or notch_start is None:
                 if self.notch_f0 is not None:
                     target = self.notch_f0
+                elif self.flight is not None:
+                    target = _first_bending(af)
                 else:
                     with PlantGuard("p0", p0):
                         target = _core.loop_notch_target(plain, af, self.min_frequency())
@@ -738,7 +827,8 @@ class PitchLoop:
         ``notch_f0``, default the dominant bending frequency) or ``None``.
         ``reference``: pitch command θref [rad] — a number (a step at t = 0), a callable of t or
         an array with one value per sample (default: a 0.2° step, inside the actuator limits).
-        ``initial``: ``(theta, rate, eta, eta_dot)`` at t = 0 (default: at rest).
+        ``initial``: ``(theta, rate, eta, eta_dot)`` at t = 0 (default: at rest); with flight parts
+        the airframe state ``[q, q_dot]`` (theory Eq. 9.21).
         ``elastic=False`` runs the rigid loop only. At most ``DEFAULT_LOOP["max_samples"]``
         samples (``t_end·fs``).
         """
@@ -758,9 +848,28 @@ class PitchLoop:
         )
         ref = self._reference(reference, n)
         init = None
-        if initial is not None:
+        if initial is not None and self.flight is not None:
+            init = self._initial_state(initial, point.airframe.n_states)
+        elif initial is not None:
             init = self._initial(initial, (point.airframe.n_states - 3) // 2)
         return point.simulate(t_end, ref, init)
+
+    @staticmethod
+    def _initial_state(initial, n: int) -> np.ndarray:
+        """The flight airframe's state at t = 0, ``[q, q̇]`` (theory Eq. 9.21)."""
+        try:
+            a = np.asarray(initial)
+        except ValueError:
+            raise ValueError(
+                f"initial needs one value per airframe state ({n}), got a ragged sequence"
+            ) from None
+        if a.dtype.kind not in "iuf" or a.dtype == bool:
+            raise TypeError(f"initial must be real numbers (the airframe state [q, q_dot]), got {initial!r}")
+        if a.shape != (n,):
+            raise ValueError(f"initial needs one value per airframe state ({n}), got shape {a.shape}")
+        if not np.all(np.abs(a) <= 1e6):
+            raise ValueError("initial must be finite, |value| <= 1e6")
+        return np.ascontiguousarray(a.astype(float))
 
     @staticmethod
     def _initial(initial, nm: int) -> np.ndarray:
@@ -941,6 +1050,14 @@ class PitchLoop:
         nf = notch_frequency if notch is not None else None
         mf = self.min_frequency()
         core_model = self._core_model()
+        if self.flight is not None:
+            # the flight plant's airframes, each at its own notch centre, in one core call
+            points = [self.at(p, notch, notch_frequency=nf) for p in p0s]
+            centres_in = [pt.notch_frequency for pt in points]
+            with PlantGuard("p0s", p0s):
+                table = _core.loop_margins(cfg, [pt.airframe for pt in points], centres_in, crit)
+            centres = [math.nan if c is None else c for c in centres_in]
+            return LoopMargins.from_table(p0s, table, notch, centres, crit)
         with PlantGuard("p0s", p0s):
             if core_model is not None:
                 table, centres = _core.loop_margins_sweep(

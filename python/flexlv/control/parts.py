@@ -258,17 +258,18 @@ class TailForce:
 # ---------------------------------------------------------------------------------- filters
 @dataclass(frozen=True)
 class Rolloff:
-    """Second-order low-pass structural filter on both channels: corner ``frequency`` [Hz],
-    damping ratio ``damping`` (Butterworth by default)."""
+    """Second-order low-pass structural filter on both channels: corner ``frequency`` [Hz]
+    (default :data:`FROM_VEHICLE`: ``min(50 Hz, f₁)``, docs/theory.md Eq. 6.24), damping ratio
+    ``damping`` (Butterworth by default)."""
 
-    frequency: float = _D.rolloff_hz
+    frequency: float | FromVehicle = FROM_VEHICLE
     damping: float = _D.rolloff_damping
 
     def __post_init__(self):
         _set(
             self,
             "frequency",
-            real(
+            _real_or_vehicle(
                 "rolloff_hz",
                 self.frequency,
                 lo=0.0,
@@ -356,13 +357,15 @@ class Estimator:
 
 @dataclass(frozen=True)
 class Notch:
-    """The notch on both channels: −3 dB width ``bandwidth`` [Hz]; centre ``f0`` [Hz] (default
-    :data:`FROM_VEHICLE`: the dominant bending frequency at the operating point, the adaptive notch
+    """The notch on both channels: −3 dB width ``bandwidth`` [Hz] (default :data:`FROM_VEHICLE`:
+    ``min(8 Hz, 0.3·f₁)``, docs/theory.md Eq. 6.24); centre ``f0`` [Hz] (default
+    :data:`FROM_VEHICLE`: the dominant bending frequency at the operating point — with flight
+    parts the first bending mode of the operating point — the adaptive notch
     starting ``start_factor`` above it); FRLS ``forgetting`` factor and the :class:`Estimator`
     settings of the adaptive notch. Whether a run or an analysis uses it, fixed or adaptive, is
     chosen per call (``notch="adaptive"``, ``"fixed"`` or ``None``)."""
 
-    bandwidth: float = _D.notch_bandwidth
+    bandwidth: float | FromVehicle = FROM_VEHICLE
     f0: float | FromVehicle = FROM_VEHICLE
     forgetting: float | FromVehicle = FROM_VEHICLE
     start_factor: float = _D.notch_start_factor
@@ -372,7 +375,7 @@ class Notch:
         _set(
             self,
             "bandwidth",
-            real(
+            _real_or_vehicle(
                 "notch_bandwidth",
                 self.bandwidth,
                 lo=0.0,

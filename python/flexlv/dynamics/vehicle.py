@@ -189,6 +189,8 @@ class Vehicle:
                 "segments, joints, point_masses, x_imu, x_force); for two segments "
                 "use Vehicle.two_segment(l1, l2, ei, mass_per_length, kr, ks) or the keywords l1=..., ks=..."
             )
+        #: whether the IMU station was given (the flight loop's sensor rule reads it)
+        self.x_imu_given: bool = x_imu is not None
         two = {"l1": l1, "l2": l2, "ei": ei, "mass_per_length": mass_per_length, "kr": kr, "ks": ks}
         if segments is None:
             missing = [k for k, v in two.items() if v is None]
@@ -229,7 +231,13 @@ class Vehicle:
         # the core structure is rebuilt from the description (it holds no state of its own)
         return (
             Vehicle,
-            (list(self.segments), list(self.joints), list(self.point_masses), self.x_imu, self.x_force),
+            (
+                list(self.segments),
+                list(self.joints),
+                list(self.point_masses),
+                self.x_imu if self.x_imu_given else None,
+                self.x_force,
+            ),
         )
 
     # -- constructors ---------------------------------------------------------------------------

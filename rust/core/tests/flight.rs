@@ -392,18 +392,31 @@ fn the_loop_airframe_behind_the_loop_actuator_is_the_flight_plant() {
         zeta: z,
     };
     st.damping = &[0.01, 0.01, 0.02, 0.02];
+    let sl = [SloshMode::new(8.0, 500.0, 0.5, 0.02, None).unwrap()];
+    st.slosh = &sl;
     let fp = flight_plant(&v, Some(&ritz), &st).unwrap();
     let af = loop_airframe(&v, Some(&ritz), &st).unwrap();
     let p = ContinuousPlant::new(&second_order_loop_actuator(f, z), &af).unwrap();
-    assert_eq!(p.dim(), fp.dim());
-    let close = |x: f64, y: f64| (x - y).abs() <= 1e-10 * (1.0 + x.abs().max(y.abs()));
-    for i in 0..p.dim() {
-        for j in 0..p.dim() {
-            assert!(close(p.a[(i, j)], fp.a[(i, j)]), "A[{i},{j}]");
+    // in vacuum the drift z and its rate drive nothing (the slosh mass taken relative to the
+    // drift): left out of the loop's airframe
+    assert_eq!(p.dim(), fp.dim() - 2);
+    let n = p.dim();
+    for w in [0.05, 0.7, 3.0, 20.0, 150.0, 900.0] {
+        let sj = jw(w);
+        let m = DMatrix::<Complex<f64>>::from_fn(n, n, |i, j| {
+            let d = if i == j { sj } else { Complex::new(0.0, 0.0) };
+            d - Complex::new(p.a[(i, j)], 0.0)
+        });
+        let rhs = DVector::<Complex<f64>>::from_fn(n, |i, _| Complex::new(p.b[i], 0.0));
+        let x = m.lu().solve(&rhs).unwrap();
+        let out = |c: &[f64]| (0..n).fold(Complex::new(0.0, 0.0), |acc, j| acc + x[j] * c[j]);
+        let want = fp.transfer(sj).unwrap();
+        for (got, want) in [(out(&p.c_theta), want[0]), (out(&p.c_rate), want[1])] {
+            assert!(
+                (got - want).norm() <= 1e-8 * want.norm(),
+                "w = {w}: {got} vs {want}"
+            );
         }
-        assert!(close(p.b[i], fp.b[i]), "B[{i}]");
-        assert!(close(p.c_theta[i], fp.c[(0, i)]), "C attitude [{i}]");
-        assert!(close(p.c_rate[i], fp.c[(1, i)]), "C rate [{i}]");
     }
     // the monitors: θ − θT is the bending slope the attitude sensor sees
     assert_eq!(af.modes.len(), 4);

@@ -101,9 +101,14 @@ pub const MAX_BATCH: usize = 100_000;
 pub struct VehicleDefaults {
     /// control rate [Hz]: `max(fs₀, 10·f₁)` (at least ten samples per period of the first mode)
     pub fs: f64,
-    /// rigid closed-loop bandwidth [rad/s] of the PD design: `min(ωn₀, 2π·f₁/10)` (a decade
-    /// below the first bending mode)
+    /// rigid closed-loop bandwidth [rad/s] of the PD design: `min(ωn₀, 2π·f₁/30)` (well below
+    /// the first bending mode, so that a roll-off at f₁ costs the rigid loop little phase)
     pub bandwidth: f64,
+    /// roll-off corner [Hz]: `min(50 Hz, f₁)` (the bending modes above the first are gain
+    /// stabilised; the first is notched)
+    pub rolloff_hz: f64,
+    /// −3 dB width of the notch [Hz]: `min(8 Hz, 0.3·f₁)`
+    pub notch_bandwidth: f64,
     /// lower edge of the estimator band [Hz]: `min(20 Hz, f₁/3)` (below the first mode as it
     /// falls under thrust)
     pub estimator_band_low: f64,
@@ -136,7 +141,9 @@ pub fn vehicle_defaults(first_mode_hz: f64) -> crate::error::CoreResult<VehicleD
     let low = d.estimator_band_low.min(f1 / 3.0);
     Ok(VehicleDefaults {
         fs,
-        bandwidth: d.bandwidth.min(2.0 * core::f64::consts::PI * f1 / 10.0),
+        bandwidth: d.bandwidth.min(2.0 * core::f64::consts::PI * f1 / 30.0),
+        rolloff_hz: d.rolloff_hz.min(f1),
+        notch_bandwidth: d.notch_bandwidth.min(0.3 * f1),
         estimator_band_low: low,
         estimator_band_high: d.estimator_band_high.min(0.45 * fs).min(10.0 * f1),
         estimator_highpass_hz: low,
@@ -163,6 +170,8 @@ mod tests {
         let v = vehicle_defaults(65.5556).unwrap();
         assert_eq!(v.fs, DEFAULT_LOOP.fs);
         assert_eq!(v.bandwidth, DEFAULT_LOOP.bandwidth);
+        assert_eq!(v.rolloff_hz, DEFAULT_LOOP.rolloff_hz);
+        assert_eq!(v.notch_bandwidth, DEFAULT_LOOP.notch_bandwidth);
         assert_eq!(v.estimator_band_low, DEFAULT_LOOP.estimator_band_low);
         assert_eq!(v.estimator_band_high, DEFAULT_LOOP.estimator_band_high);
         assert_eq!(v.estimator_highpass_hz, DEFAULT_LOOP.estimator_highpass_hz);
@@ -173,7 +182,9 @@ mod tests {
     fn a_large_launcher_gets_a_loop_around_its_modes() {
         let v = vehicle_defaults(1.05).unwrap();
         assert_eq!(v.fs, DEFAULT_LOOP.fs);
-        assert!((v.bandwidth - 2.0 * core::f64::consts::PI * 0.105).abs() < 1e-12);
+        assert!((v.bandwidth - 2.0 * core::f64::consts::PI * 0.035).abs() < 1e-12);
+        assert!((v.rolloff_hz - 1.05).abs() < 1e-12);
+        assert!((v.notch_bandwidth - 0.315).abs() < 1e-12);
         assert!((v.estimator_band_low - 0.35).abs() < 1e-12);
         assert!((v.estimator_band_high - 10.5).abs() < 1e-12);
         // the memory spans a period of the band's lower edge: 1 − 0.35/1000

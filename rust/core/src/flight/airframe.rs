@@ -32,6 +32,7 @@ use crate::closed_loop::{structural_modes, Airframe};
 use crate::error::CoreError;
 use crate::pitch::RigidPitch;
 use crate::vehicle::{Vehicle, VehicleRitz};
+use nalgebra::{DMatrix, DVector};
 
 fn refuse(name: &'static str, reason: &'static str) -> FlightError {
     CoreError::InvalidInput { name, reason }.into()
@@ -68,25 +69,65 @@ pub fn loop_airframe(
         ));
     };
     let n = 2 * nq;
-    let mut a = vec![0.0; n * n];
-    let (mut b, mut e) = (vec![0.0; n], vec![0.0; n]);
+    let mut a = DMatrix::<f64>::zeros(n, n);
+    let (mut b, mut e) = (DVector::<f64>::zeros(n), DVector::<f64>::zeros(n));
     for i in 0..nq {
-        a[i * n + nq + i] = 1.0;
+        a[(i, nq + i)] = 1.0;
         for j in 0..nq {
-            a[(nq + i) * n + j] = -kq[(i, j)] / mass[i];
-            a[(nq + i) * n + nq + j] = -cq[(i, j)] / mass[i];
+            a[(nq + i, j)] = -kq[(i, j)] / mass[i];
+            a[(nq + i, nq + j)] = -cq[(i, j)] / mass[i];
         }
         b[nq + i] = bq[i] / mass[i];
         e[nq + i] = eq[i] / mass[i];
     }
-    let (mut c_att, mut c_rate) = (vec![0.0; n], vec![0.0; n]);
-    c_att[..nq].copy_from_slice(&att.1);
-    c_rate[nq..].copy_from_slice(&rate.1);
-    let mut c_theta = vec![0.0; n];
-    c_theta[1] = 1.0;
-    let c_slope: Vec<f64> = c_theta.iter().zip(&c_att).map(|(t, s)| t - s).collect();
-    let mut c_defl = vec![0.0; n];
-    c_defl[2..2 + nm].copy_from_slice(&att.2[2..2 + nm]);
+    let mut rows = DMatrix::<f64>::zeros(5, n);
+    for j in 0..nq {
+        rows[(0, j)] = att.1[j]; // θT
+        rows[(1, nq + j)] = rate.1[j]; // θ̇T
+    }
+    rows[(2, 1)] = 1.0; // θ
+    for j in 0..nq {
+        rows[(3, j)] = rows[(2, j)] - rows[(0, j)]; // θb = θ − θT
+    }
+    for j in 2..2 + nm {
+        rows[(4, j)] = att.2[j]; // bending deflection at the attitude sensors
+    }
+    // slosh relative to the drift (Eq. 9.21): ξ_k = ξ̃_k + z, then the drift z is ignorable
+    let mut sm = DMatrix::<f64>::identity(n, n);
+    let mut si = DMatrix::<f64>::identity(n, n);
+    for k in 2 + nm..nq {
+        for off in [0, nq] {
+            sm[(off + k, off)] = 1.0;
+            si[(off + k, off)] = -1.0;
+        }
+    }
+    let a = &si * &a * &sm;
+    let (b, e) = (&si * &b, &si * &e);
+    let rows = &rows * &sm;
+    // leave out the states nothing depends on (the drift z; in vacuum or at lift-off also its
+    // rate): they are results of the motion, not part of the loop
+    // (zero to the round-off of the change of coordinates: 1e-12 of the row's largest entry)
+    let row_scale: Vec<f64> = (0..n)
+        .map(|i| (0..n).map(|j| a[(i, j)].abs()).fold(0.0, f64::max))
+        .collect();
+    let mut keep: Vec<usize> = (0..n).collect();
+    loop {
+        let idle = keep.iter().position(|&j| {
+            keep.iter()
+                .all(|&i| a[(i, j)].abs() <= 1e-12 * row_scale[i])
+                && (0..5).all(|r| rows[(r, j)] == 0.0)
+        });
+        match idle {
+            Some(p) => {
+                keep.remove(p);
+            }
+            None => break,
+        }
+    }
+    let m = keep.len();
+    let av: Vec<f64> = (0..m * m).map(|q| a[(keep[q / m], keep[q % m])]).collect();
+    let pick = |v: &DVector<f64>| keep.iter().map(|&i| v[i]).collect::<Vec<f64>>();
+    let row = |r: usize| keep.iter().map(|&j| rows[(r, j)]).collect::<Vec<f64>>();
     // the bending modes under the thrust: the elastic block of K and C (unit modal masses)
     let k_e: Vec<f64> = (0..nm * nm).map(|q| kq[(2 + q / nm, 2 + q % nm)]).collect();
     let c_e: Vec<f64> = (0..nm * nm).map(|q| cq[(2 + q / nm, 2 + q % nm)]).collect();
@@ -95,10 +136,18 @@ pub fn loop_airframe(
     } else {
         Vec::new()
     };
-    Ok(
-        Airframe::new(n, &a, b, c_att, c_rate, c_theta, c_slope, c_defl, modes)?
-            .with_acceleration_input(e)?,
-    )
+    Ok(Airframe::new(
+        m,
+        &av,
+        pick(&b),
+        row(0),
+        row(1),
+        row(2),
+        row(3),
+        row(4),
+        modes,
+    )?
+    .with_acceleration_input(pick(&e))?)
 }
 
 /// The rigid pitch (Eq. 18 coefficients) of the flight point of `setup` for `vehicle`, Eq. 9.24.

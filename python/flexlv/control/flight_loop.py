@@ -1,0 +1,117 @@
+"""The flight parts of the pitch loop: the flight plant of :mod:`flexlv.flight` as the loop's
+airframe (docs/theory.md §9.7).
+
+:class:`flexlv.PitchLoop` takes ``engine=``, ``slosh=``, ``aero=`` and ``sensors=`` by name; with
+any of them given the loop's plant at a thrust is the flight plant (built in the core by the
+flight module's formula, ``_core.flight_airframe``) behind the loop's own actuator, and the rigid
+pitch that designs the gains and drives the adaptive notch's onboard model is the flight point's
+(``_core.flight_rigid_pitch``, Eq. 9.24), never typed in. :class:`FlightParts` holds the parts
+once checked; the defaults that follow the vehicle (the sensor station, the boundary between the
+rigid and slosh poles and the bending modes) are written here once, each with its rule.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from flexlv import _core
+from flexlv.control.pitch import RigidPitch
+from flexlv.flight.parts import Aerodynamics, Engine, Sensor, SloshMode, TransverseForce
+
+__all__ = ["FlightParts", "sensor_station"]
+
+#: Fraction of the vehicle's length aft of the nose segment where the default sensors sit.
+STATION_OFFSET = 0.01
+
+
+def sensor_station(vehicle) -> float:
+    """The default station [m from the nose] of the flight loop's sensors (Eq. 9.25): the vehicle's
+    ``x_imu`` if it was given, else just aft of the nose segment (the first joint plus 1 % of
+    the length: the equipment bay below a fairing), or 0.2·L for a one-segment vehicle."""
+    if getattr(vehicle, "x_imu_given", True):
+        return float(vehicle.x_imu)
+    segs = vehicle.segments
+    if len(segs) == 1:
+        return 0.2 * float(vehicle.length)
+    return float(segs[0].length) + STATION_OFFSET * float(vehicle.length)
+
+
+def _typed(name: str, value, cls):
+    if not isinstance(value, cls):
+        raise TypeError(f"{name} must be a flexlv.{cls.__name__}, got {type(value).__name__} {value!r}")
+    return value
+
+
+def _typed_list(name: str, items, cls) -> tuple:
+    if isinstance(items, (str, bytes)) or not isinstance(items, Sequence):
+        raise TypeError(f"{name} must be a list of flexlv.{cls.__name__}, got {type(items).__name__}")
+    for i, it in enumerate(items):
+        if not isinstance(it, cls):
+            raise TypeError(f"{name}[{i}] must be a flexlv.{cls.__name__}, got {type(it).__name__}")
+    return tuple(items)
+
+
+@dataclass(frozen=True, eq=False)
+class FlightParts:
+    """The flight parts of one loop, checked: the engine (or the paper's transverse force),
+    slosh modes, aerodynamics (None: vacuum) and sensors (at least one attitude and one rate
+    sensor), with the thrust of the flight point that designs the controller."""
+
+    engine: Engine | None
+    transverse_force: TransverseForce | None
+    slosh: tuple[SloshMode, ...]
+    aero: Aerodynamics | None
+    sensors: tuple[Sensor, ...]
+    design_thrust: float
+
+    @classmethod
+    def build(cls, engine, transverse_force, slosh, aero, sensors, design_thrust) -> FlightParts:
+        if engine is not None:
+            _typed("engine", engine, Engine)
+        if aero is not None:
+            _typed("aero", aero, Aerodynamics)
+        sl = _typed_list("slosh", slosh, SloshMode)
+        se = _typed_list("sensors", sensors, Sensor)
+        kinds = {s.kind for s in se}
+        if kinds != {"attitude", "rate"}:
+            raise ValueError(
+                "sensors: the loop feeds back the blended attitude and rate; allowed: at least one "
+                f"Sensor('attitude', x) and one Sensor('rate', x), got kinds {sorted(kinds)}"
+            )
+        return cls(engine, None if engine is not None else transverse_force, sl, aero, se, design_thrust)
+
+    def _parts(self) -> tuple:
+        return (self.engine, self.transverse_force, list(self.slosh), self.aero, list(self.sensors))
+
+    def airframe(self, vehicle, thrust: float, n_modes: int, damping, elastic: bool = True):
+        """The loop's airframe at ``thrust`` [N] (Eq. 9.21): ``n_modes`` bending modes with the
+        ``damping`` ratios (``elastic=False``: the rigid vehicle, slosh and aerodynamics kept)."""
+        e, tf, sl, ae, se = self._parts()
+        ritz = vehicle.model(n_modes)._core if elastic else None
+        zeta = [float(z) for z in damping] if elastic else []
+        return _core.flight_airframe(vehicle._structure, ritz, float(thrust), e, tf, sl, ae, se, zeta)
+
+    def rigid(self, vehicle) -> RigidPitch:
+        """The rigid pitch of the flight point at the design thrust (Eq. 9.24)."""
+        e, tf, sl, ae, se = self._parts()
+        a, b = _core.flight_rigid_pitch(vehicle._structure, self.design_thrust, e, tf, sl, ae, se)
+        return RigidPitch(*a, *b)
+
+    def slosh_frequencies(self, vehicle) -> list[float]:
+        """The uncoupled slosh frequencies sqrt(a/ℓ)/2π [Hz] at the design thrust (Eq. 9.14)."""
+        if not self.slosh:
+            return []
+        mass = float(vehicle.mass) + sum(s.mass for s in self.slosh)
+        drag = 0.0 if self.aero is None else self.aero.drag
+        acc = max((self.design_thrust - drag) / mass, 0.0)
+        return [math.sqrt(acc / s.length) / (2 * math.pi) for s in self.slosh]
+
+    def min_frequency(self, vehicle, first_mode_hz: float) -> float:
+        """The boundary [Hz] between the rigid and slosh poles and the bending modes (Eq. 9.25):
+        half the first bending frequency, raised to the geometric mean of the highest slosh
+        frequency below it and the first bending frequency."""
+        below = [f for f in self.slosh_frequencies(vehicle) if f < first_mode_hz]
+        lo = 0.5 * first_mode_hz
+        return max(lo, math.sqrt(max(below) * first_mode_hz)) if below else lo
