@@ -79,7 +79,7 @@ html_title = f"flexlv {release}"
 html_theme_options = {
     "navigation_with_keys": False,
     "show_toc_level": 2,
-    "header_links_before_dropdown": 9,
+    "header_links_before_dropdown": 10,
     "navbar_persistent": ["search-button"],  # the search as an icon: the wide field wraps the bar
 }
 html_static_path: list[str] = []

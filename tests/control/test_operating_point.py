@@ -154,7 +154,9 @@ def test_defaults_follow_the_vehicle():
     assert f1 < 10.0  # a large launcher
     rules = flexlv._core.loop_vehicle_defaults(f1)
     assert loop.fs == rules.fs == max(1000.0, 10 * f1)
-    assert loop.bandwidth == pytest.approx(min(5.0, 2 * np.pi * f1 / 10))
+    assert loop.bandwidth == pytest.approx(min(5.0, 2 * np.pi * f1 / 30))
+    assert loop.rolloff_hz == pytest.approx(min(50.0, f1))
+    assert loop.notch_bandwidth == pytest.approx(min(8.0, 0.3 * f1))
     est = loop.filters.notch.estimator
     assert est.band_low == pytest.approx(min(20.0, f1 / 3)) and est.band_low < f1
     assert est.band_high == pytest.approx(min(400.0, 0.45 * loop.fs, 10 * f1)) and est.band_high > f1

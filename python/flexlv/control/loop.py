@@ -319,13 +319,15 @@ class PitchLoop:
                     "thrust (N) is required with flight parts: the flight point whose rigid pitch "
                     "designs the gains; allowed: 0 < thrust <= 1e10 N"
                 )
-            design = real("thrust", thrust, lo=0.0, hi=1e10, open_lo=True, allowed="0 < thrust <= 1e10 N")
+            design_thrust = real(
+                "thrust", thrust, lo=0.0, hi=1e10, open_lo=True, allowed="0 < thrust <= 1e10 N"
+            )
             if sensor.x is FROM_VEHICLE:
                 x_imu = sensor_station(vehicle)
             if sensors is FROM_VEHICLE:
                 sensors = [Sensor("attitude", x_imu), Sensor("rate", x_imu)]  # type: ignore[arg-type]
             tf = None if engine is not None else TransverseForce(x_force, effector.force_per_rad)  # type: ignore[arg-type]
-            self.flight = FlightParts.build(engine, tf, slosh, aero, sensors, design)
+            self.flight = FlightParts.build(engine, tf, slosh, aero, sensors, design_thrust)
         elif thrust is not None:
             raise ValueError(
                 "thrust sets the flight point of the flight parts; allowed: thrust=None without "
@@ -1056,8 +1058,8 @@ class PitchLoop:
             centres_in = [pt.notch_frequency for pt in points]
             with PlantGuard("p0s", p0s):
                 table = _core.loop_margins(cfg, [pt.airframe for pt in points], centres_in, crit)
-            centres = [math.nan if c is None else c for c in centres_in]
-            return LoopMargins.from_table(p0s, table, notch, centres, crit)
+            flight_centres = [math.nan if c is None else c for c in centres_in]
+            return LoopMargins.from_table(p0s, table, notch, flight_centres, crit)
         with PlantGuard("p0s", p0s):
             if core_model is not None:
                 table, centres = _core.loop_margins_sweep(
