@@ -347,6 +347,8 @@ fn loop_defaults() -> PyLoopDefaults {
 pub struct PyVehicleLoopDefaults {
     fs: f64,
     bandwidth: f64,
+    rolloff_hz: f64,
+    notch_bandwidth: f64,
     estimator_band_low: f64,
     estimator_band_high: f64,
     estimator_highpass_hz: f64,
@@ -360,6 +362,8 @@ fn loop_vehicle_defaults(first_mode_hz: f64) -> PyCoreResult<PyVehicleLoopDefaul
     Ok(PyVehicleLoopDefaults {
         fs: v.fs,
         bandwidth: v.bandwidth,
+        rolloff_hz: v.rolloff_hz,
+        notch_bandwidth: v.notch_bandwidth,
         estimator_band_low: v.estimator_band_low,
         estimator_band_high: v.estimator_band_high,
         estimator_highpass_hz: v.estimator_highpass_hz,
@@ -889,7 +893,8 @@ fn loop_continuous_plant<'py>(
     let p = flexlv_core::closed_loop::plant::ContinuousPlant::new(
         &config.core.actuator,
         &airframe.core,
-    );
+    )
+    .map_err(CoreErrorPy)?;
     let n = p.dim();
     let a: Vec<f64> = (0..n * n).map(|q| p.a[(q / n, q % n)]).collect();
     let mut c = p.c_theta.clone();
