@@ -14,6 +14,7 @@ on its rigid model, and the margins of the sampled loop evaluated (docs/theory.m
 import matplotlib.pyplot as plt
 import numpy as np
 
+import flexlv
 from flexlv.ascent_loop import LAUNCHER_CONTROLLER, LAUNCHER_FILTERS, example_launcher_ascent
 
 loop = example_launcher_ascent(n_points=11)
@@ -24,9 +25,9 @@ plt.show()
 # %%
 # Without a bending filter
 # ------------------------
-# The default roll-off of the loop sits far above a launcher's first bending mode at about
-# 1 Hz; the rigid design alone leaves the bending modes to their own damping.
-plain = loop.margins()
+# With neither roll-off nor notch the rigid design alone leaves the bending modes to their own
+# damping: the loop is unstable at every frozen time.
+plain = example_launcher_ascent(n_points=11, filters=flexlv.FilterChain(rolloff=None)).margins()
 for row in plain.table():
     print(
         f"t = {row['time']:5.1f} s  q = {row['dynamic_pressure'] / 1e3:5.1f} kPa  "

@@ -196,8 +196,10 @@ def test_errors_name_the_parameter(launcher):
 def test_the_launcher_design_meets_the_criteria_along_the_ascent():
     """The documented bending filter: every frozen time stable with the rigid, bending and slosh
     criteria met; without it the first bending mode destabilises the loop."""
-    plain = example_launcher_ascent(n_points=4).margins()
+    plain = example_launcher_ascent(n_points=4, filters=flexlv.FilterChain(rolloff=None)).margins()
     assert not np.any(plain.stable)
+    # the vehicle-following default roll-off alone meets the criteria at no frozen time
+    assert not np.any(example_launcher_ascent(n_points=4).margins().meets_criteria)
     designed = example_launcher_ascent(
         n_points=4, controller=LAUNCHER_CONTROLLER, filters=LAUNCHER_FILTERS
     ).margins("bending1")
