@@ -487,6 +487,8 @@ mod tests {
             length: l,
             ei,
             mass_per_length: m,
+        shear_stiffness: f64::INFINITY,
+        rotary_inertia: 0.0,
         };
         let v = Vehicle::new(
             &[sg(0.1, 10.0, 100.0), sg(0.3, 1.0, 1.0), sg(0.6, 2.0, 1.0)],

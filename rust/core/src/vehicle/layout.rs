@@ -27,6 +27,28 @@ pub struct Segment {
     pub ei: f64,
     /// mass per unit length, kg/m
     pub mass_per_length: f64,
+    /// shear stiffness κGA, N (`f64::INFINITY`: rigid in shear, the Bernoulli–Euler member)
+    pub shear_stiffness: f64,
+    /// rotary inertia per unit length ρI, kg·m (0: none)
+    pub rotary_inertia: f64,
+}
+
+impl Segment {
+    /// A Bernoulli–Euler segment: rigid in shear, no rotary inertia.
+    pub const fn bernoulli(length: f64, ei: f64, mass_per_length: f64) -> Self {
+        Self {
+            length,
+            ei,
+            mass_per_length,
+            shear_stiffness: f64::INFINITY,
+            rotary_inertia: 0.0,
+        }
+    }
+
+    /// True when the segment deforms in shear or has rotary inertia (a Timoshenko member).
+    pub fn is_timoshenko(&self) -> bool {
+        self.shear_stiffness != f64::INFINITY || self.rotary_inertia != 0.0
+    }
 }
 
 /// A joint between two consecutive segments (SI). `f64::INFINITY` makes a sense rigid.
@@ -113,6 +135,11 @@ pub const JOINT_STIFFNESS_RANGE: (f64, f64) = (1e-6, 1e12);
 pub const MAX_DASHPOT: f64 = 1e6;
 /// Largest non-dimensional point mass M̄ = M/(m_ref·L) and inertia J̄ = J/(m_ref·L³).
 pub const MAX_POINT_MASS: f64 = 1e3;
+/// Range of a segment's non-dimensional shear stiffness κGA·L²/EI_ref (or ∞, rigid in shear).
+pub const SHEAR_STIFFNESS_RANGE: (f64, f64) = (1e-2, 1e14);
+/// Largest non-dimensional rotary inertia per length ρI/(m_ref·L²) of a segment (a radius of
+/// gyration of the cross-section up to the vehicle's length).
+pub const MAX_ROTARY_INERTIA: f64 = 1.0;
 
 /// A uniform piece of one segment between two stations (non-dimensional).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -129,10 +156,22 @@ pub struct Piece {
     pub mu: f64,
     /// wavenumber ratio r = (μ/e)^(1/4): on this piece β = r·λ with ω̄ = λ²
     pub r: f64,
+    /// shear compliance γ = EI_ref/(κGA·L²) (0: rigid in shear)
+    pub gamma: f64,
+    /// rotary inertia per length ρI/(m_ref·L²)
+    pub rot: f64,
     /// axial compression at its fore end per unit thrust, N(x̄0)/P0 (mass ahead / total)
     pub axial0: f64,
     /// station at its fore end
     pub fore: usize,
+}
+
+impl Piece {
+    /// True when the piece deforms in shear or has rotary inertia (see [`super::timoshenko`]).
+    #[inline]
+    pub fn is_timoshenko(&self) -> bool {
+        self.gamma > 0.0 || self.rot > 0.0
+    }
 }
 
 /// A station: deflection and slope DOFs, with the point mass attached there.
@@ -315,6 +354,41 @@ impl Vehicle {
                 }
             }
         }
+        let (slo, shi) = SHEAR_STIFFNESS_RANGE;
+        for (i, s) in segments.iter().enumerate() {
+            let scale = length * length / ei_ref;
+            let v = s.shear_stiffness;
+            if !(v == f64::INFINITY || (v.is_finite() && (slo..=shi).contains(&(v * scale)))) {
+                return Err(field(
+                    "segments",
+                    i,
+                    "shear_stiffness",
+                    format!(
+                        "{} <= shear_stiffness <= {} N ({} ... {} in units of EI_ref/L^2, with L the sum of the segments' length and EI_ref their mean ei), or None (rigid in shear)",
+                        Compact(slo / scale),
+                        Compact(shi / scale),
+                        Compact(slo),
+                        Compact(shi)
+                    ),
+                    v,
+                ));
+            }
+            let jmax = MAX_ROTARY_INERTIA * m_ref * length * length;
+            let v = s.rotary_inertia;
+            if !(v.is_finite() && (0.0..=jmax).contains(&v)) {
+                return Err(field(
+                    "segments",
+                    i,
+                    "rotary_inertia",
+                    format!(
+                        "0 <= rotary_inertia <= {} kg m ({} m_ref L^2, with m_ref the mean mass_per_length)",
+                        Compact(jmax),
+                        Compact(MAX_ROTARY_INERTIA)
+                    ),
+                    v,
+                ));
+            }
+        }
         let tau = (m_ref * length.powi(4) / ei_ref).sqrt();
         let (klo, khi) = JOINT_STIFFNESS_RANGE;
         for (i, j) in joints.iter().enumerate() {
@@ -485,6 +559,12 @@ impl Vehicle {
             let e = seg.ei / ei_ref;
             let mu = seg.mass_per_length / m_ref;
             let r = (mu / e).powf(0.25);
+            let gamma = if seg.shear_stiffness == f64::INFINITY {
+                0.0
+            } else {
+                ei_ref / (seg.shear_stiffness * length * length)
+            };
+            let rot = seg.rotary_inertia / (m_ref * length * length);
             let mut x = a;
             loop {
                 // next cut: a point mass strictly inside (a, b), or b itself
@@ -506,6 +586,8 @@ impl Vehicle {
                     e,
                     mu,
                     r,
+                    gamma,
+                    rot,
                     axial0: 0.0,
                     fore,
                 });
@@ -611,7 +693,13 @@ impl Vehicle {
                 .segments
                 .iter()
                 .all(|s| s.ei == s0.ei && s.mass_per_length == s0.mass_per_length)
+            && !self.has_timoshenko()
             && self.joints.iter().all(|j| j.cr == 0.0 && j.cs == 0.0)
+    }
+
+    /// True when some segment is a Timoshenko member (shear deformation or rotary inertia).
+    pub fn has_timoshenko(&self) -> bool {
+        self.segments.iter().any(Segment::is_timoshenko)
     }
 
     /// True when some joint has a dashpot.

@@ -13,6 +13,7 @@
 //! | the scaled basis of a uniform piece, member counts | `basis` |
 //! | exact dynamic stiffness, Wittrick–Williams count | [`dynamic_stiffness`] |
 //! | short pieces: power-series basis, rigid-plus-relative DOFs | [`short_piece`] |
+//! | Timoshenko members: exact stiffness, transfer matrix, clamped count | [`timoshenko`] |
 //! | natural frequencies (roots by count and Brent) | [`roots`] |
 //! | mass-normalised modes | [`modes`] |
 //! | Gauss–Legendre quadrature over a piece, the basis by angle addition | `quadrature` |
@@ -29,6 +30,7 @@ pub mod ritz;
 pub mod roots;
 pub mod short_piece;
 pub mod si;
+pub mod timoshenko;
 
 pub use layout::{FieldError, Joint, PointMass, Segment, Vehicle};
 pub use modes::VehicleModes;

@@ -333,6 +333,8 @@ mod tests {
             length,
             ei,
             mass_per_length: m,
+        shear_stiffness: f64::INFINITY,
+        rotary_inertia: 0.0,
         };
         let joint = Joint {
             kr: 3000.0 * ei / l,
@@ -374,6 +376,8 @@ mod tests {
             length,
             ei,
             mass_per_length,
+        shear_stiffness: f64::INFINITY,
+        rotary_inertia: 0.0,
         };
         let joint = |kr, ks| Joint {
             kr,
