@@ -56,8 +56,8 @@ impl PyVehicleStructure {
                 length: a.length,
                 ei: a.ei,
                 mass_per_length: a.mass_per_length,
-            shear_stiffness: f64::INFINITY,
-            rotary_inertia: 0.0,
+                shear_stiffness: f64::INFINITY,
+                rotary_inertia: 0.0,
             })
             .collect();
         let j: Vec<Joint> = joints

@@ -12,8 +12,8 @@ fn seg(length: f64, ei: f64, mass_per_length: f64) -> Segment {
         length,
         ei,
         mass_per_length,
-    shear_stiffness: f64::INFINITY,
-    rotary_inertia: 0.0,
+        shear_stiffness: f64::INFINITY,
+        rotary_inertia: 0.0,
     }
 }
 

@@ -41,8 +41,8 @@ fn elastic(p0: f64, n: usize) -> ElasticModel {
         length,
         ei,
         mass_per_length: m,
-    shear_stiffness: f64::INFINITY,
-    rotary_inertia: 0.0,
+        shear_stiffness: f64::INFINITY,
+        rotary_inertia: 0.0,
     };
     let joint = Joint {
         kr: 3000.0 * ei / l,

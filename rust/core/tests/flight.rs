@@ -18,8 +18,8 @@ fn uniform(length: f64, mass: f64) -> Vehicle {
             length,
             ei: 5e10,
             mass_per_length: mass / length,
-        shear_stiffness: f64::INFINITY,
-        rotary_inertia: 0.0,
+            shear_stiffness: f64::INFINITY,
+            rotary_inertia: 0.0,
         }],
         &[],
         &[],
@@ -33,8 +33,8 @@ fn paper() -> Vehicle {
         length: l,
         ei,
         mass_per_length: 1500.0,
-    shear_stiffness: f64::INFINITY,
-    rotary_inertia: 0.0,
+        shear_stiffness: f64::INFINITY,
+        rotary_inertia: 0.0,
     };
     Vehicle::new(
         &[seg(4.0), seg(16.0)],

@@ -8,8 +8,8 @@ fn seg(length: f64, ei: f64, m: f64) -> Segment {
         length,
         ei,
         mass_per_length: m,
-    shear_stiffness: f64::INFINITY,
-    rotary_inertia: 0.0,
+        shear_stiffness: f64::INFINITY,
+        rotary_inertia: 0.0,
     }
 }
 

@@ -33,8 +33,8 @@ impl Vehicle {
             length,
             ei: 1.0,
             mass_per_length: 1.0,
-        shear_stiffness: f64::INFINITY,
-        rotary_inertia: 0.0,
+            shear_stiffness: f64::INFINITY,
+            rotary_inertia: 0.0,
         };
         let joint = Joint {
             kr,

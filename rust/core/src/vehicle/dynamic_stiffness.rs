@@ -49,6 +49,7 @@
 use super::basis::{clamped_count, end_matrices};
 use super::layout::{Link, Vehicle};
 use super::short_piece;
+use super::timoshenko::Member;
 use crate::error::{CoreError, CoreResult};
 use nalgebra::{Matrix2, Matrix4, Vector2};
 
@@ -214,7 +215,21 @@ impl Vehicle {
                     let beta = pc.r * lam;
                     let nu = beta * pc.len;
                     let h = lam * pc.len;
-                    if short_piece::is_short(nu) && pc.e / (h * h * h) > STIFF_SPRING {
+                    if pc.is_timoshenko() {
+                        // (T.6, T.7, T.9) in the station DOFs (w, ψ/λ)
+                        let mb = Member::of(pc);
+                        if !mb.is_short(lam) {
+                            j0 += mb.clamped_count(lam)?;
+                        }
+                        let m = mb.stiffness(lam)?;
+                        log_det_a += m.log_det_a;
+                        sign_a *= m.sign_a;
+                        let w = cb.sum(&[], &[(next, 1.0)]);
+                        let t = cb.sum(&[], &[(next + 1, 1.0)]);
+                        next += 2;
+                        scatter(&mut k, &cb, [&fw, &ft, &w, &t], &m.k);
+                        [w, t]
+                    } else if short_piece::is_short(nu) && pc.e / (h * h * h) > STIFF_SPRING {
                         // (SR.4) in (w_a, θ_a/λ, ẑw, ẑθ): e/h³·D·K_ξ·D
                         let (kx, _) = short_piece::stiffness_xi(nu);
                         let (sw, st) = (h * h.sqrt(), h.sqrt());
@@ -487,8 +502,8 @@ mod tests {
             length: l,
             ei,
             mass_per_length: m,
-        shear_stiffness: f64::INFINITY,
-        rotary_inertia: 0.0,
+            shear_stiffness: f64::INFINITY,
+            rotary_inertia: 0.0,
         };
         let v = Vehicle::new(
             &[sg(0.1, 10.0, 100.0), sg(0.3, 1.0, 1.0), sg(0.6, 2.0, 1.0)],

@@ -13,6 +13,7 @@ use super::dynamic_stiffness::{NullVector, PieceStiffness};
 use super::layout::{Link, Vehicle};
 use super::quadrature::PieceRule;
 use super::short_piece;
+use super::timoshenko::Member;
 use crate::error::{CoreError, CoreResult};
 use nalgebra::Vector4;
 
@@ -29,6 +30,10 @@ pub struct VehicleModes {
     pub stations: Vec<Vec<[f64; 2]>>,
     /// piece geometry: (x̄0, ℓ, r)
     geometry: Vec<(f64, f64, f64)>,
+    /// per piece: the Timoshenko member, or None (Bernoulli–Euler); on a Timoshenko piece
+    /// `coef` holds the basis coefficients of [`super::timoshenko`] or, where the piece is
+    /// short at the mode's root, its fore-end state (w, ψ, Q, M)
+    members: Vec<Option<Member>>,
 }
 
 impl VehicleModes {
@@ -53,11 +58,30 @@ impl VehicleModes {
         self.piece_value(i, p, (x - x0).clamp(0.0, len), d)
     }
 
-    /// φᵢ⁽ᵈ⁾ on piece `p` at local coordinate `s`.
+    /// φᵢ⁽ᵈ⁾ on piece `p` at local coordinate `s` (the deflection w and its derivatives).
     #[inline]
     pub fn piece_value(&self, i: usize, p: usize, s: f64, d: usize) -> f64 {
         let (_, len, r) = self.geometry[p];
-        short_piece::value(r * self.lam[i], len, &self.coef[i][p], s, d)
+        match &self.members[p] {
+            Some(m) => m.derivative(self.lam[i], &self.coef[i][p], s, d.min(3)),
+            None => short_piece::value(r * self.lam[i], len, &self.coef[i][p], s, d),
+        }
+    }
+
+    /// The section rotation ψᵢ(x̄) of mode i: φᵢ′ on a Bernoulli–Euler piece, the field ψ on a
+    /// Timoshenko one (docs/theory.md §12); at a station the fore piece is used.
+    pub fn rotation(&self, i: usize, x: f64) -> f64 {
+        let x = x.clamp(0.0, 1.0);
+        let p = self
+            .geometry
+            .partition_point(|g| g.0 + g.1 < x)
+            .min(self.geometry.len() - 1);
+        let (x0, len, _) = self.geometry[p];
+        let s = (x - x0).clamp(0.0, len);
+        match &self.members[p] {
+            Some(m) => m.fields(self.lam[i], &self.coef[i][p], s)[2],
+            None => self.piece_value(i, p, s, 1),
+        }
     }
 }
 
@@ -150,6 +174,7 @@ impl Vehicle {
             coef,
             stations,
             geometry: self.pieces.iter().map(|p| (p.x0, p.len, p.r)).collect(),
+            members: self.members(),
         };
         // sign: the larger in magnitude of φ(0), φ(1) is positive
         for i in 0..set.len() {
@@ -164,6 +189,14 @@ impl Vehicle {
             }
         }
         Ok(set)
+    }
+
+    /// Per piece, its Timoshenko member (None: Bernoulli–Euler).
+    pub(crate) fn members(&self) -> Vec<Option<Member>> {
+        self.pieces
+            .iter()
+            .map(|p| p.is_timoshenko().then(|| Member::of(p)))
+            .collect()
     }
 
     /// Relative DOFs (δw, δθ) = (φ(ℓ) − φ(0) − ℓ·φ′(0), φ′(ℓ) − φ′(0)) on piece `ip` of a shape
@@ -194,6 +227,14 @@ impl Vehicle {
             if let Link::Piece(ip) = *link {
                 let pc = &self.pieces[ip];
                 let nu = pc.r * lam * pc.len;
+                if pc.is_timoshenko() {
+                    // end DOFs (w, ψ) from the stations' (w, ψ/λ)
+                    let m = Member::of(pc).stiffness(lam)?;
+                    let d = Vector4::new(u[s][0], u[s][1] * lam, u[s + 1][0], u[s + 1][1] * lam);
+                    let c = m.to_coef * d;
+                    coef[ip] = [c[0], c[1], c[2], c[3]];
+                    continue;
+                }
                 if short_piece::is_short(nu) {
                     // z in ξ units: (w_a, h·θ_a/λ, δw, h·δθ/λ), h = λℓ; the relative DOFs exact
                     // where the piece is stiff (carried by the null vector), else from the stations
@@ -240,6 +281,17 @@ impl Vehicle {
         let mut acc = 0.0;
         let (mut table, mut va, mut vb) = (Vec::new(), Vec::new(), Vec::new());
         for (ip, pc) in self.pieces.iter().enumerate() {
+            if pc.is_timoshenko() {
+                // ∫ μ·wa·wb + j·ψa·ψb
+                let m = Member::of(pc);
+                let rule = PieceRule::new(pc.len, m.wavenumber(lam_a).max(m.wavenumber(lam_b)));
+                for (s, w) in rule.nodes() {
+                    let fa = m.fields(lam_a, &a.0[ip], s);
+                    let fb = m.fields(lam_b, &b.0[ip], s);
+                    acc += w * (pc.mu * fa[0] * fb[0] + pc.rot * fa[2] * fb[2]);
+                }
+                continue;
+            }
             let (ba, bb) = (pc.r * lam_a, pc.r * lam_b);
             let rule = PieceRule::new(pc.len, ba.max(bb));
             rule.values012(ba, &a.0[ip], &mut table, &mut va);

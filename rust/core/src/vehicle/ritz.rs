@@ -7,6 +7,13 @@
 //! K0_ij = Σ_p ∫ e φi″ φj″ dx̄ + Σ_joints (k̄r Δφi′ Δφj′ + k̄s Δφi Δφj)      (= ω̄i² δij)
 //! G_ij  = Σ_p ∫ n(x̄) φi′ φj′ dx̄,  n(x̄) = (mass ahead of x̄)/(total mass)
 //! F_ij  = φi(1)·φj′(1)                                                   (follower force)
+//! ```
+//!
+//! On a Timoshenko piece (docs/theory.md §12, T.10–T.11) the mode is the pair (w, ψ): M gains
+//! ∫ j·ψi·ψj, K0 is ∫ e·ψi′·ψj′ + γ·Qi·Qj (the shear strain energy, Q = s·(w′ − ψ)), G stays on the
+//! centreline slope w′, F_ij = wi(1)·ψj(1), and a point mass's inertia and a joint's k̄r act on ψ.
+//!
+//! ```text
 //! Cj_ij = Σ_joints (c̄r Δφi′ Δφj′ + c̄s Δφi Δφj)                           (joint dashpots)
 //! ```
 //!
@@ -18,6 +25,7 @@
 use super::layout::{Link, Vehicle};
 use super::modes::VehicleModes;
 use super::quadrature::PieceRule;
+use super::timoshenko::Member;
 use crate::error::CoreResult;
 use crate::stability::RitzMatrices;
 use faer::Mat;
@@ -60,6 +68,26 @@ impl VehicleRitz {
         let mut values: Vec<Vec<[f64; 3]>> = vec![Vec::new(); n];
         for (ip, pc) in vehicle.pieces.iter().enumerate() {
             let slope_axial = pc.mu / vehicle.total_mass;
+            if pc.is_timoshenko() {
+                // (T.10): M on (w, ψ), K0 on ψ′ and the shear γ·Q, G on w′
+                let mb = Member::of(pc);
+                let rule = PieceRule::new(pc.len, mb.wavenumber(lam_max));
+                for (s, w) in rule.nodes() {
+                    let f: Vec<[f64; 5]> = (0..n)
+                        .map(|i| mb.fields(modes.lam[i], &modes.coef[i][ip], s))
+                        .collect();
+                    let axial = pc.axial0 + slope_axial * s;
+                    for (i, fi) in f.iter().enumerate() {
+                        let row = i * (i + 1) / 2;
+                        for (j, fj) in f[..=i].iter().enumerate() {
+                            qm[row + j] += w * (pc.mu * fi[0] * fj[0] + pc.rot * fi[2] * fj[2]);
+                            qk[row + j] += w * (pc.e * fi[3] * fj[3] + pc.gamma * fi[4] * fj[4]);
+                            qg[row + j] += w * axial * fi[1] * fj[1];
+                        }
+                    }
+                }
+                continue;
+            }
             let rule = PieceRule::new(pc.len, lam_max * pc.r);
             // (φ, φ′, φ″) of every mode at every node
             for (i, vals) in values.iter_mut().enumerate() {
@@ -133,7 +161,8 @@ impl VehicleRitz {
             }
         }
         let tip: Vec<f64> = (0..n).map(|i| modes.value(i, 1.0, 0)).collect();
-        let tip_slope: Vec<f64> = (0..n).map(|i| modes.value(i, 1.0, 1)).collect();
+        // the follower force normal to the tail section: its lateral part −P0·ψ(1) (T.11)
+        let tip_slope: Vec<f64> = (0..n).map(|i| modes.rotation(i, 1.0)).collect();
         let f = Mat::<f64>::from_fn(n, n, |i, j| tip[i] * tip_slope[j]);
         Self {
             modes,

@@ -189,7 +189,8 @@ impl Vehicle {
         for _ in 0..8 {
             let near = self.pieces.iter().any(|p| {
                 let nu = p.r * l * p.len;
-                !super::short_piece::is_short(nu)
+                !p.is_timoshenko()
+                    && !super::short_piece::is_short(nu)
                     && super::basis::clamped_margin(nu).abs() < POLE_MARGIN
             });
             if !near {
@@ -333,8 +334,8 @@ mod tests {
             length,
             ei,
             mass_per_length: m,
-        shear_stiffness: f64::INFINITY,
-        rotary_inertia: 0.0,
+            shear_stiffness: f64::INFINITY,
+            rotary_inertia: 0.0,
         };
         let joint = Joint {
             kr: 3000.0 * ei / l,
@@ -376,8 +377,8 @@ mod tests {
             length,
             ei,
             mass_per_length,
-        shear_stiffness: f64::INFINITY,
-        rotary_inertia: 0.0,
+            shear_stiffness: f64::INFINITY,
+            rotary_inertia: 0.0,
         };
         let joint = |kr, ks| Joint {
             kr,

@@ -115,7 +115,8 @@ impl Vehicle {
         let b = (0..n)
             .map(|i| ritz.modes.value(i, xf, 0) * scale_b)
             .collect();
-        let slope = (0..n).map(|i| ritz.modes.value(i, xi, 1)).collect();
+        // the rate gyro measures the section rotation ψ (φ′ on a Bernoulli–Euler piece)
+        let slope = (0..n).map(|i| ritz.modes.rotation(i, xi)).collect();
         let deflection = (0..n)
             .map(|i| ritz.modes.value(i, xi, 0) * self.length)
             .collect();

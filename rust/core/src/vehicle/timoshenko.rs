@@ -308,7 +308,8 @@ impl Member {
         };
         debug_assert!(sub.is_short(lam));
         let k = sub.stiffness(lam)?.k;
-        let blk = |r: usize, c: usize| Matrix2::new(k[r][c], k[r][c + 1], k[r + 1][c], k[r + 1][c + 1]);
+        let blk =
+            |r: usize, c: usize| Matrix2::new(k[r][c], k[r][c + 1], k[r + 1][c], k[r + 1][c + 1]);
         let (kaa, kab, kbb) = (blk(0, 0), blk(0, 2), blk(2, 2));
         let diag = kaa + kbb;
         let mut s = diag;
@@ -335,6 +336,24 @@ impl Member {
             };
         }
         Ok(neg)
+    }
+
+    /// The largest wave number at λ (a ≥ |√Λ₊|): the quadrature's phase rate.
+    pub fn wavenumber(&self, lam: f64) -> f64 {
+        self.waves(lam).a
+    }
+
+    /// The w-derivative w⁽ᵈ⁾ (d = 0…3) and ψ at s from the fields (T.2): w″ = ψ′ − γΩμw,
+    /// w‴ = ψ″ − γΩμw′ with ψ″ = −(Q + Ωjψ)/e.
+    pub fn derivative(&self, lam: f64, c: &[f64; 4], s: f64, d: usize) -> f64 {
+        let f = self.fields(lam, c, s);
+        let om = lam.powi(4);
+        match d {
+            0 => f[0],
+            1 => f[1],
+            2 => f[3] - self.gamma * om * self.mu * f[0],
+            _ => -(f[4] + om * self.rot * f[2]) / self.e - self.gamma * om * self.mu * f[1],
+        }
     }
 
     /// The fields (w, w′, ψ, ψ′, Q) at s of the mode with coefficients `c` at λ: on a short
@@ -443,7 +462,12 @@ mod tests {
             let (am, bm) = m.end_matrices(&w);
             let kl = bm * am.try_inverse().unwrap();
             let dsc = [1.0, lam, 1.0, lam];
-            let norm = short.k.iter().flatten().map(|v| v.abs()).fold(0.0, f64::max);
+            let norm = short
+                .k
+                .iter()
+                .flatten()
+                .map(|v| v.abs())
+                .fold(0.0, f64::max);
             for i in 0..4 {
                 for j in 0..4 {
                     let v = dsc[i] * dsc[j] * 0.5 * (kl[(i, j)] + kl[(j, i)]) / lam.powi(3);
@@ -516,6 +540,71 @@ mod tests {
                 assert_eq!(m.clamped_count(lam).unwrap(), zeros, "λ {lam}");
             }
         }
-        assert!(zeros >= 5, "{zeros} clamped-clamped frequencies below λ = 30");
+        assert!(
+            zeros >= 5,
+            "{zeros} clamped-clamped frequencies below λ = 30"
+        );
+    }
+
+    /// The pinned–pinned count J0 + neg(K_ψψ) against the closed-form spectrum of the simply
+    /// supported Timoshenko member (both branches of Ω per half-wave number k = nπ/ℓ, and the mode w = 0, ψ = const at the
+    /// cut-off, (T.12)),
+    /// below and above the cut-off, and its first root located by bisection on the count.
+    #[test]
+    fn pinned_pinned_count_is_the_closed_form_spectrum() {
+        let m = member(1.0, 3e-3, 2e-3);
+        let (e, mu, g, j) = (m.e, m.mu, m.gamma, m.rot);
+        // n = 0: w = 0, ψ = const, a mode at the cut-off Ω_c = 1/(jγ) itself
+        let mut closed: Vec<f64> = vec![1.0 / (j * g)];
+        for n in 1..40 {
+            let k2 = (n as f64 * std::f64::consts::PI / m.len).powi(2);
+            // (μγj/e)·Ω² − (μ/e + k²(j/e + μγ))·Ω + k⁴ = 0
+            let (qa, qb, qc) = (mu * g * j / e, mu / e + k2 * (j / e + mu * g), k2 * k2);
+            let disc = (qb * qb - 4.0 * qa * qc).sqrt();
+            let lo = 2.0 * qc / (qb + disc);
+            closed.push(lo);
+            closed.push((qb + disc) / (2.0 * qa));
+        }
+        let count = |lam: f64| {
+            let s = m.stiffness(lam).unwrap().k;
+            let kpp = Matrix2::new(s[1][1], s[1][3], s[3][1], s[3][3]);
+            let det = kpp.determinant();
+            let neg = if det < 0.0 {
+                1
+            } else if kpp[(0, 0)] < 0.0 {
+                2
+            } else {
+                0
+            };
+            let j0 = if m.is_short(lam) {
+                0
+            } else {
+                m.clamped_count(lam).unwrap()
+            };
+            j0 + neg
+        };
+        for lam in [1.0f64, 3.3, 5.0, 8.0, 12.5, 17.0, 21.0, 24.0, 29.0] {
+            let om = lam.powi(4);
+            let expect = closed.iter().filter(|&&w| w < om).count();
+            assert_eq!(count(lam), expect, "λ {lam}");
+        }
+        // the first root to 1e-12 by bisection on the count
+        let (mut lo, mut hi) = (0.5, 8.0);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if count(mid) >= 1 {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        let first = closed
+            .iter()
+            .cloned()
+            .fold(f64::INFINITY, f64::min)
+            .powf(0.25);
+        assert!((lo - first).abs() < 1e-12 * first, "{lo} vs {first}");
+        // the cut-off lies inside the range probed: Ω_c = 1/(jγ)
+        assert!((1.0 / (j * g)).powf(0.25) < 29.0);
     }
 }
