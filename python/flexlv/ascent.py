@@ -40,7 +40,7 @@ import math
 import numbers
 import re
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -194,11 +194,12 @@ def _redistribute(
                 joints.append(structure.joints[prev])
             elif math.isclose(segs[-1].mass_per_length, m, rel_tol=1e-14):
                 last = segs[-1]
-                segs[-1] = Segment(last.length + (b - a), last.ei, last.mass_per_length)
+                segs[-1] = replace(last, length=last.length + (b - a))
                 continue
             else:
                 joints.append(Joint.rigid())
-        segs.append(Segment(b - a, s.ei, m))
+        # the propellant adds mass per length; the section's shear stiffness and rotary inertia stay
+        segs.append(replace(s, length=b - a, mass_per_length=m))
         prev = k
     pms = structure.point_masses if point_masses is None else point_masses
     return Vehicle(segs, joints, pms, x_imu=structure.x_imu, x_force=structure.x_force)

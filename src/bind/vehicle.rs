@@ -17,6 +17,12 @@ pub struct SegmentArg {
     length: f64,
     ei: f64,
     mass_per_length: f64,
+    /// κGA, N (None: rigid in shear)
+    #[pyo3(default)]
+    shear_stiffness: Option<f64>,
+    /// ρI, kg m
+    #[pyo3(default)]
+    rotary_inertia: f64,
 }
 
 /// A joint as it arrives from Python (`flexlv.Joint`).
@@ -56,8 +62,8 @@ impl PyVehicleStructure {
                 length: a.length,
                 ei: a.ei,
                 mass_per_length: a.mass_per_length,
-                shear_stiffness: f64::INFINITY,
-                rotary_inertia: 0.0,
+                shear_stiffness: a.shear_stiffness.unwrap_or(f64::INFINITY),
+                rotary_inertia: a.rotary_inertia,
             })
             .collect();
         let j: Vec<Joint> = joints

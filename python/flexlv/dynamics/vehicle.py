@@ -86,15 +86,30 @@ def _field(owner: str, name: str, value, *, rigid: bool = False) -> float:
 
 @dataclass(frozen=True)
 class Segment:
-    """A uniform segment: ``length`` (m), bending stiffness ``ei`` (N m^2), ``mass_per_length`` (kg/m)."""
+    """A uniform segment: ``length`` (m), bending stiffness ``ei`` (N m^2), ``mass_per_length`` (kg/m).
+
+    ``shear_stiffness`` κGA (N) and ``rotary_inertia`` ρI (kg m, per metre of length) make it a
+    Timoshenko member (shear deformation and rotary inertia of the cross-section, docs/theory.md
+    §12); ``None`` and ``0.0``, the defaults, are the Bernoulli-Euler segment (rigid in shear).
+    The ranges are the core's (a ValueError names ``segments[i].shear_stiffness``).
+    """
 
     length: float
     ei: float
     mass_per_length: float
+    shear_stiffness: float | None = None
+    rotary_inertia: float = 0.0
 
     def __post_init__(self):
-        for f in ("length", "ei", "mass_per_length"):
+        for f in ("length", "ei", "mass_per_length", "rotary_inertia"):
             object.__setattr__(self, f, _field("Segment", f, getattr(self, f)))
+        if self.shear_stiffness is not None:
+            object.__setattr__(self, "shear_stiffness", _field("Segment", "shear_stiffness", self.shear_stiffness))
+
+    @property
+    def is_timoshenko(self) -> bool:
+        """True when the segment deforms in shear or has rotary inertia."""
+        return self.shear_stiffness is not None or self.rotary_inertia != 0.0
 
 
 @dataclass(frozen=True)

@@ -12,6 +12,11 @@ it shares no code and no formula with the core beyond the energy itself. It take
   one segment and the fore node of the next, coupled by ½·kr·Δθ² + ½·ks·Δw² (a rigid sense shares
   the DOF); dashpots cr, cs enter the damping matrix alike. A point mass adds M̄ to w and J̄ to θ of
   its node (at a joint: the nose-side node).
+- **Timoshenko segments** (``shear_stiffness``, ``rotary_inertia``): the interdependent
+  interpolation element (exact static shapes, cubic w and quadratic ψ coupled through
+  Φ = 12EI/(κGA h²)), its closed-form bending-and-shear stiffness, the consistent mass of ρA on w
+  and ρI on ψ, and the geometric stiffness on the centreline slope w′; nodes carry (w, ψ), a joint's
+  kr and a point mass's inertia act on ψ, the follower on ψ at the tail.
 - **Matrices** (non-dimensional with the vehicle's references L, EI_ref, m_ref; SI on output):
   consistent mass; geometric stiffness of the compression n(x)·P0 with n(x) the mass ahead of x
   over the total mass (3-point Gauss, exact for the linear n(x) in an element, degree 5); the
@@ -97,6 +102,64 @@ def _element_matrices(e: float, mu: float, h: float):
     return k, m
 
 
+_GAUSS4_T, _GAUSS4_W = np.polynomial.legendre.leggauss(4)
+
+
+def _timoshenko_shapes(xi: np.ndarray, h: float, phi: float):
+    """The interdependent-interpolation Timoshenko element (exact static shapes; Φ = 12EI/(κGA h²)):
+    w = N·q (cubic) and ψ = P·q (quadratic) at local coordinates ξ ∈ [0, 1], DOFs (w1, ψ1, w2, ψ2);
+    Φ = 0 gives the Hermite cubics and ψ = w′."""
+    c = 1.0 / (1.0 + phi)
+    x2, x3 = xi * xi, xi**3
+    n = c * np.stack(
+        [
+            1.0 - 3.0 * x2 + 2.0 * x3 + phi * (1.0 - xi),
+            h * (xi - 2.0 * x2 + x3 + 0.5 * phi * (xi - x2)),
+            3.0 * x2 - 2.0 * x3 + phi * xi,
+            h * (-x2 + x3 + 0.5 * phi * (x2 - xi)),
+        ],
+        axis=1,
+    )
+    dn = (c / h) * np.stack(
+        [
+            -6.0 * xi + 6.0 * x2 - phi,
+            h * (1.0 - 4.0 * xi + 3.0 * x2 + 0.5 * phi * (1.0 - 2.0 * xi)),
+            6.0 * xi - 6.0 * x2 + phi,
+            h * (-2.0 * xi + 3.0 * x2 + 0.5 * phi * (2.0 * xi - 1.0)),
+        ],
+        axis=1,
+    )
+    p = c * np.stack(
+        [
+            6.0 / h * (x2 - xi),
+            1.0 - 4.0 * xi + 3.0 * x2 + phi * (1.0 - xi),
+            6.0 / h * (xi - x2),
+            -2.0 * xi + 3.0 * x2 + phi * xi,
+        ],
+        axis=1,
+    )
+    return n, dn, p
+
+
+def _timoshenko_element(e: float, mu: float, h: float, gamma: float, rot: float):
+    """Stiffness (closed form, bending and shear) and consistent mass (ρA on w, ρI on ψ, by
+    4-point Gauss, exact for the degree-6 integrand) of the Timoshenko element."""
+    phi = 12.0 * e * gamma / (h * h)
+    k = (e / ((1.0 + phi) * h**3)) * np.array(
+        [
+            [12.0, 6.0 * h, -12.0, 6.0 * h],
+            [6.0 * h, (4.0 + phi) * h * h, -6.0 * h, (2.0 - phi) * h * h],
+            [-12.0, -6.0 * h, 12.0, -6.0 * h],
+            [6.0 * h, (2.0 - phi) * h * h, -6.0 * h, (4.0 + phi) * h * h],
+        ]
+    )
+    xi = 0.5 + 0.5 * _GAUSS4_T
+    wq = 0.5 * h * _GAUSS4_W
+    n, _, p = _timoshenko_shapes(xi, h, phi)
+    m = (n.T * (wq * mu)) @ n + (p.T * (wq * rot)) @ p
+    return k, m, phi
+
+
 def _hermite_slopes(s: np.ndarray, h: float) -> np.ndarray:
     """dN/dx of the four Hermite cubics at local coordinates s ∈ [0, 1] (shape (len(s), 4))."""
     return np.stack(
@@ -110,9 +173,10 @@ def _hermite_slopes(s: np.ndarray, h: float) -> np.ndarray:
     )
 
 
-def _element_geometric(x0: float, h: float, profile) -> np.ndarray:
-    """∫ p(x)·N′ᵀN′ dx over one element with p linear in x (exact by 3-point Gauss)."""
-    dn = _hermite_slopes(_GAUSS_S, h)
+def _element_geometric(x0: float, h: float, profile, slopes=None) -> np.ndarray:
+    """∫ p(x)·N′ᵀN′ dx over one element with p linear in x (exact by 3-point Gauss); N′ the
+    centreline slopes w′ of the element's shapes (Hermite unless ``slopes`` is given)."""
+    dn = (slopes or _hermite_slopes)(_GAUSS_S, h)
     p = profile(x0 + h * _GAUSS_S)
     return (dn.T * (h * _GAUSS_W * p)) @ dn
 
@@ -258,7 +322,7 @@ class FiniteElementVehicle:
             m_ref * L
         )
         # the mesh: (x0, h, e, mu) per element, and the chain links in order
-        elements: list[tuple[float, float, float, float]] = []
+        elements: list[tuple[float, float, float, float, float, float]] = []
         links: list[tuple] = []  # ("element", index) or ("joint", kr, ks, cr, cs)
         piece = 0
         tau = v.time_scale
@@ -266,6 +330,10 @@ class FiniteElementVehicle:
             a, b = bounds[i], bounds[i + 1]
             cuts = sorted({a, b} | {x for x in xm if a + 1e-12 < x < b - 1e-12})
             e, mu = s.ei / ei_ref, s.mass_per_length / m_ref
+            # Timoshenko: shear compliance γ = EI_ref/(κGA L²), rotary inertia ρI/(m_ref L²)
+            kga = getattr(s, "shear_stiffness", None)
+            gam = 0.0 if kga is None else ei_ref / (kga * L * L)
+            rot = getattr(s, "rotary_inertia", 0.0) / (m_ref * L * L)
             for x0, x1 in zip(cuts[:-1], cuts[1:]):
                 if pieces_elements is not None:
                     ne = int(pieces_elements[piece])
@@ -276,7 +344,7 @@ class FiniteElementVehicle:
                     xa = x0 + (x1 - x0) * k / ne
                     xb = x0 + (x1 - x0) * (k + 1) / ne
                     links.append(("element", len(elements)))
-                    elements.append((xa, xb - xa, e, mu))
+                    elements.append((xa, xb - xa, e, mu, gam, rot))
             if i < len(joints):
                 j = joints[i]
                 links.append(
@@ -301,7 +369,7 @@ class FiniteElementVehicle:
         x_cur = 0.0
         for link in links:
             if link[0] == "element":
-                x0, h, e, mu = elements[link[1]]
+                x0, h, e, mu, gam, rot = elements[link[1]]
                 w_b, t_b = n_q, n_q + 1
                 n_q += 2
                 dw, dt = n_y, n_y + 1
@@ -314,7 +382,19 @@ class FiniteElementVehicle:
                 row_t = dict(tt)
                 row_t[dt] = row_t.get(dt, 0.0) + 1.0
                 rows_t[w_b], rows_t[t_b] = row_w, row_t
-                k_y_diag.append((dw, (e / h**3) * np.array([[12.0, -6.0 * h], [-6.0 * h, 4.0 * h * h]])))
+                if gam == 0.0 and rot == 0.0:
+                    k_y_diag.append((dw, (e / h**3) * np.array([[12.0, -6.0 * h], [-6.0 * h, 4.0 * h * h]])))
+                else:
+                    # the rigid motion is strain-free for a Timoshenko element too: its relative
+                    # stiffness is the aft block of the element's
+                    phi = 12.0 * e * gam / (h * h)
+                    k_y_diag.append(
+                        (
+                            dw,
+                            (e / ((1.0 + phi) * h**3))
+                            * np.array([[12.0, -6.0 * h], [-6.0 * h, (4.0 + phi) * h * h]]),
+                        )
+                    )
                 elem_dofs.append((cur_w, cur_t, w_b, t_b))
                 cur_w, cur_t = w_b, t_b
                 x_cur = x0 + h
@@ -356,8 +436,13 @@ class FiniteElementVehicle:
             mm[nd[1], nd[1]] += p.mass / (m_ref * L)
             mm[nd[2], nd[2]] += p.inertia / (m_ref * L**3)
         distributed = 0.0  # distributed mass ahead of the current element's fore end
-        for (x0, h, e, mu), dofs in zip(elements, elem_dofs):
-            ke, me = _element_matrices(e, mu, h)
+        for (x0, h, e, mu, gam, rot), dofs in zip(elements, elem_dofs):
+            if gam == 0.0 and rot == 0.0:
+                ke, me = _element_matrices(e, mu, h)
+                slopes = _hermite_slopes
+            else:
+                ke, me, phi = _timoshenko_element(e, mu, h, gam, rot)
+                slopes = lambda sg, hh, phi=phi: _timoshenko_shapes(sg, hh, phi)[1]  # noqa: E731
             ix = np.ix_(dofs, dofs)
             kk[ix] += ke
             mm[ix] += me
@@ -365,10 +450,10 @@ class FiniteElementVehicle:
             # element; a point mass at the element's fore end, a joint's included, is ahead)
             a0 = distributed + sum(mp for xp, mp in pm_x if xp <= x0 + 1e-12)
             if uniform:
-                gg[ix] += _element_geometric(x0, h, np.ones_like)
+                gg[ix] += _element_geometric(x0, h, np.ones_like, slopes)
             else:
                 gg[ix] += _element_geometric(
-                    x0, h, lambda x, a0=a0, x0=x0, mu=mu: (a0 + mu * (x - x0)) / total
+                    x0, h, lambda x, a0=a0, x0=x0, mu=mu: (a0 + mu * (x - x0)) / total, slopes
                 )
             distributed += mu * h
         for qa, qb, k_spring, c_spring in springs:
