@@ -8,7 +8,6 @@ import pickle
 import numpy as np
 import pytest
 
-import flexlv
 from flexlv import Joint, PointMass, Segment, Vehicle
 from flexlv.oracle.fem import FiniteElementVehicle
 
@@ -57,7 +56,10 @@ def test_critical_thrust_matches_the_fe_model():
 def test_bernoulli_limit_is_todays_vehicle():
     b = paper()
     t = Vehicle(
-        [Segment(4.0, EI, M, 1e13 * EI / L**2, 1e-15 * M * L**2), Segment(16.0, EI, M, 1e13 * EI / L**2, 0.0)],
+        [
+            Segment(4.0, EI, M, 1e13 * EI / L**2, 1e-15 * M * L**2),
+            Segment(16.0, EI, M, 1e13 * EI / L**2, 0.0),
+        ],
         [Joint(3000 * EI / L, 3000 * EI / L**3)],
     )
     np.testing.assert_allclose(t.roots(10), b.roots(10), rtol=1e-11)

@@ -104,7 +104,9 @@ class Segment:
         for f in ("length", "ei", "mass_per_length", "rotary_inertia"):
             object.__setattr__(self, f, _field("Segment", f, getattr(self, f)))
         if self.shear_stiffness is not None:
-            object.__setattr__(self, "shear_stiffness", _field("Segment", "shear_stiffness", self.shear_stiffness))
+            object.__setattr__(
+                self, "shear_stiffness", _field("Segment", "shear_stiffness", self.shear_stiffness)
+            )
 
     @property
     def is_timoshenko(self) -> bool:
