@@ -35,51 +35,85 @@ def test_segment_fields_repr_pickle_and_ranges():
         Vehicle([Segment(4.0, EI, M, None, 1e9), Segment(16.0, EI, M)], [Joint.rigid()])
 
 
+def _observed(core, coarse, fine, order):
+    """The FE error ratio between two meshes (h halved; 2**order if the FE converges to the
+    core) and the Richardson extrapolation of the two meshes relative to the core."""
+    ratio = (coarse - core) / (fine - core)
+    extrapolated = (2**order * fine - coarse) / (2**order - 1)
+    return ratio, np.abs(extrapolated / core - 1.0)
+
+
 @pytest.mark.parametrize("shear, gyration", [(0.01, 0.0), (0.0, 0.05), (0.01, 0.05), (0.003, 0.02)])
 def test_frequencies_match_the_fe_model(shear, gyration):
+    """The interdependent element represents a constant shear force per element, so with shear
+    its frequencies converge as h² (as h⁴ with rotary inertia alone, Hermite shapes): measured,
+    the error ratio between 120 and 240 elements is 4.00 (16.0), the extrapolated FE frequencies
+    agree with the core to 1.5e-7 (6e-11); the raw FE at 240 elements is 3e-4 (4e-8) above."""
     v = paper(shear if shear else None, gyration, [PointMass(9.0, 4000.0, 3e4)])
     w = v.natural_frequencies(8)
-    fe = FiniteElementVehicle(v, n_elements=240).natural_frequencies(8)
-    np.testing.assert_allclose(w, fe, rtol=2e-6)
+    coarse, fine = (FiniteElementVehicle(v, n_elements=n).natural_frequencies(8) for n in (120, 240))
     # the FE model converges from above
-    assert np.all(fe >= w * (1.0 - 1e-12))
+    assert np.all(fine >= w * (1.0 - 1e-12)) and np.all(coarse > fine)
+    order = 2 if shear else 4
+    ratio, err = _observed(w, coarse, fine, order)
+    np.testing.assert_allclose(ratio, 2.0**order, rtol=0.01)
+    assert err.max() < (5e-7 if shear else 5e-10), err
 
 
 def test_critical_thrust_matches_the_fe_model():
-    v = paper(0.01, 0.05)
-    c = v.critical_thrust(n_modes=24)
-    fe = FiniteElementVehicle(v, n_elements=120).critical_force(n_monitor=4)
-    assert c.kind == fe.kind == "flutter"
-    assert math.isclose(c.p0_bar, fe.p0, rel_tol=2e-4), (c.p0_bar, fe.p0)
+    """The same Ritz model from both sides: the core's 12 exact modes against the FE model
+    reduced on its own 12 modes; the FE converges as h² (measured ratio 3.97 and 4.00 between
+    120 and 240 elements), the extrapolated FE thrust agrees with the core to 2e-7."""
+    for shear, gyration in ((0.01, 0.05), (0.01, 0.0)):
+        v = paper(shear, gyration)
+        c = v.critical_thrust(n_modes=12)
+        fe = [
+            FiniteElementVehicle(v, n_elements=n).critical_thrust(n_modes=12, rel_tol=1e-12)
+            for n in (120, 240)
+        ]
+        assert c.kind == fe[0][1] == fe[1][1] == "flutter"
+        ratio, err = _observed(c.thrust, fe[0][0], fe[1][0], 2)
+        assert 3.9 < ratio < 4.1, ratio
+        assert err < 1e-6, err
 
 
 def test_bernoulli_limit_is_todays_vehicle():
+    """At the stiffest shear allowed (1e14 EI_ref/L²) and a tiny rotary inertia the roots and the
+    critical thrust are today's up to the physical shear effect, which is linear in the shear
+    compliance (measured: the roots move by 2.1e-11 at 1e13 and 2.1e-12 at 1e14) — no numerical
+    floor of the Timoshenko member above that."""
     b = paper()
-    t = Vehicle(
-        [
-            Segment(4.0, EI, M, 1e13 * EI / L**2, 1e-15 * M * L**2),
-            Segment(16.0, EI, M, 1e13 * EI / L**2, 0.0),
-        ],
-        [Joint(3000 * EI / L, 3000 * EI / L**3)],
-    )
-    np.testing.assert_allclose(t.roots(10), b.roots(10), rtol=1e-11)
-    cb, ct = b.critical_thrust(), t.critical_thrust()
-    assert math.isclose(ct.p0_bar, cb.p0_bar, rel_tol=1e-9)
+
+    def timoshenko(kga):
+        segs = [
+            Segment(4.0, EI, M, kga * EI / L**2, 1e-15 * M * L**2),
+            Segment(16.0, EI, M, kga * EI / L**2, 0.0),
+        ]
+        return Vehicle(segs, [Joint(3000 * EI / L, 3000 * EI / L**3)])
+
+    rb, cb = b.roots(10), b.critical_thrust().p0_bar
+    d13, d14 = (np.abs(timoshenko(k).roots(10) / rb - 1.0).max() for k in (1e13, 1e14))
+    assert d14 < 5e-12
+    assert math.isclose(d13 / d14, 10.0, rel_tol=0.05), (d13, d14)
+    assert math.isclose(timoshenko(1e14).critical_thrust().p0_bar, cb, rel_tol=2e-12)
 
 
-def test_simply_supported_closed_form_through_the_fe_model():
-    """The FE element itself: a Timoshenko member pinned at both ends (a clamped-free FE model
-    cannot pin, so we check the free-free uniform vehicle against the core instead at a high
-    mode, above the cut-off, where the second spectrum appears)."""
+def test_free_free_above_the_cut_off_matches_the_fe_model():
+    """A uniform free-free Timoshenko vehicle up to its second spectrum (above the cut-off
+    ω² > κGA/ρI, where one wave number turns imaginary): the FE frequencies converge to the
+    core's as h² (measured ratios 3.99 to 4.01 between 200 and 400 elements; extrapolated 7e-7)."""
     v = Vehicle([Segment(10.0, EI, M, EI / (0.02 * 100.0), M * 0.3**2)], [])
     w = v.natural_frequencies(12)
-    fe = FiniteElementVehicle(v, n_elements=400).natural_frequencies(12)
     cutoff = math.sqrt((EI / (0.02 * 100.0)) / (M * 0.3**2))
     assert w[-1] > cutoff
-    np.testing.assert_allclose(w, fe, rtol=2e-5)
+    coarse, fine = (FiniteElementVehicle(v, n_elements=n).natural_frequencies(12) for n in (200, 400))
+    ratio, err = _observed(w, coarse, fine, 2)
+    np.testing.assert_allclose(ratio, 4.0, rtol=0.02)
+    assert err.max() < 3e-6, err
 
 
 def test_shear_lowers_the_flutter_thrust():
-    """Kim & Choo's trend: shear deformation lowers the critical follower thrust."""
+    """Kim & Choo's trend: shear deformation lowers the critical follower thrust (measured,
+    P̄0 = 109.30, 95.16, 79.23, 61.26 for EI/(κGA L²) = 0, 0.002, 0.005, 0.01)."""
     p = [paper(s).critical_thrust(n_modes=16).p0_bar for s in (None, 0.002, 0.005, 0.01)]
     assert p[0] > p[1] > p[2] > p[3], p
