@@ -47,6 +47,16 @@ fn shapes(set: &VehicleModes, x: &[f64], derivative: usize) -> PyCoreResult<Arra
     }))
 }
 
+/// ψᵢ(x) for all modes at all x: shape (len(x), n).
+fn rotations(set: &VehicleModes, x: &[f64]) -> PyCoreResult<Array2<f64>> {
+    for &xi in x {
+        check_position("x", xi)?;
+    }
+    Ok(Array2::from_shape_fn((x.len(), set.len()), |(k, i)| {
+        set.rotation(i, x[k])
+    }))
+}
+
 #[pymethods]
 impl PyModeSet {
     /// Roots lam_i (omega_bar_i = lam_i^2).
@@ -76,6 +86,16 @@ impl PyModeSet {
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let x = x.as_slice()?;
         Ok(shapes(&self.inner, x, derivative)?.into_pyarray(py))
+    }
+    /// The section rotation psi_i(x), shape (len(x), n); x/L from the nose in [0, 1]: phi_i' on
+    /// a Bernoulli-Euler segment, the rotation field on a Timoshenko one.
+    fn rotation<'py>(
+        &self,
+        py: Python<'py>,
+        x: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let x = x.as_slice()?;
+        Ok(rotations(&self.inner, x)?.into_pyarray(py))
     }
     fn __len__(&self) -> usize {
         self.inner.len()

@@ -8,7 +8,8 @@ import pickle
 import numpy as np
 import pytest
 
-from flexlv import Joint, PointMass, Segment, Vehicle
+from flexlv import DirectionControl, Joint, PointMass, Segment, Vehicle, critical_thrust_controlled
+from flexlv.dynamics.direction_control import model_arrays
 from flexlv.oracle.fem import FiniteElementVehicle
 
 EI, M, L = 8.1997e10, 1500.0, 20.0
@@ -117,3 +118,46 @@ def test_shear_lowers_the_flutter_thrust():
     P̄0 = 109.30, 95.16, 79.23, 61.26 for EI/(κGA L²) = 0, 0.002, 0.005, 0.01)."""
     p = [paper(s).critical_thrust(n_modes=16).p0_bar for s in (None, 0.002, 0.005, 0.01)]
     assert p[0] > p[1] > p[2] > p[3], p
+
+
+X = np.linspace(0.0, 1.0, 41)
+
+
+def test_rotation_is_the_slope_on_bernoulli_segments():
+    m = paper().model(8).modes
+    np.testing.assert_array_equal(m.rotation(X), m.shape(X, 1))
+    with pytest.raises(ValueError, match="x"):
+        m.rotation([1.5])
+
+
+def test_rotation_of_a_timoshenko_mode():
+    """ψ differs from the centreline slope w′ by the shear strain γ·Q inside the vehicle, and equals
+    it at the free ends (Q = 0 there)."""
+    m = paper(0.01, 0.05).model(8).modes
+    psi, slope = m.rotation(X), m.shape(X, 1)
+    scale = np.abs(slope).max(axis=0)
+    assert np.all(np.abs(psi - slope).max(axis=0) > 1e-2 * scale)
+    np.testing.assert_allclose(psi[[0, -1]], slope[[0, -1]], rtol=0, atol=1e-9 * scale.max())
+
+
+def test_direction_control_at_the_tail_is_conservative_on_timoshenko():
+    """Gain 1 with the sensor at the tail: the sensor reads the section rotation ψ(L), the follower
+    matrix F_ij = w_i(1)·ψ_j(1) is cancelled exactly, and the vehicle can only diverge."""
+    v = paper(0.01, 0.05)
+    _, _, _, f, _, _, _, (gain, tip, slope) = model_arrays(v, 8, control=DirectionControl(1.0, v.length))
+    assert gain == 1.0
+    np.testing.assert_array_equal(f - np.outer(tip, slope), 0.0)
+    assert critical_thrust_controlled(v, DirectionControl(1.0, v.length)).kind == "divergence"
+
+
+def test_direction_control_sensor_reads_the_rotation():
+    """Inside the vehicle (where the shear strain is not zero) the control law carries ψ(x_s),
+    not the centreline slope w′(x_s)."""
+    v = paper(0.01, 0.05)
+    xs = 0.3 * v.length
+    law = model_arrays(v, 8, control=DirectionControl(0.5, xs))[-1]
+    modes = v.model(8).modes
+    np.testing.assert_array_equal(law[2], modes.rotation([0.3])[0])
+    w_slope = modes.shape([0.3], 1)[0]
+    assert np.abs(np.asarray(law[2]) - w_slope).max() > 1e-2 * np.abs(w_slope).max()
+

@@ -1,8 +1,10 @@
 """Direction-controlled thrust: the gimbal steered by the elastic rotation at a sensor.
 
 The gimbal turns the thrust from the tail normal by ``delta = -gain * psi(sensor_x)``, ``psi`` the
-elastic rotation (bending slope) at the sensor. The follower matrix of the Ritz model becomes
-``F - gain * F_s`` with ``(F_s)_ij = phi_i(L) phi_j'(sensor_x)`` (docs/theory.md §10, Eq. C1–C2):
+elastic rotation of the section at the sensor (the bending slope ``phi'`` on a Bernoulli-Euler
+segment, the rotation field on a Timoshenko one, :meth:`flexlv.Modes.rotation`). The follower
+matrix of the Ritz model becomes ``F - gain * F_s`` with ``(F_s)_ij = phi_i(L) psi_j(sensor_x)``
+(docs/theory.md §10, Eq. C1–C2; §12):
 
 - ``gain = 0`` is the follower thrust, exactly;
 - ``gain = 1`` with the sensor at the tail keeps the thrust on the undeformed axis: the follower
@@ -106,7 +108,7 @@ def model_arrays(vehicle, n_modes: int = 8, damping=None, control=None) -> tuple
     """The arguments of ``flexlv._core.ThrustModel`` for ``vehicle`` with ``n_modes`` modes
     (plain arrays and numbers, so that they travel to process pools): its Ritz matrices, the
     damping matrix of ``damping`` (modal ratios, plus the joint dashpots; undamped if neither),
-    whether it has dashpots, and the control law ``(gain, phi(L), phi'(sensor_x))`` of
+    whether it has dashpots, and the control law ``(gain, phi(L), psi(sensor_x))`` of
     ``control`` (a :class:`DirectionControl` or None)."""
     vehicle = _vehicle(vehicle)
     control = _control(control)
@@ -117,7 +119,7 @@ def model_arrays(vehicle, n_modes: int = 8, damping=None, control=None) -> tuple
     if control is not None:
         xs = _sensor(vehicle, control.sensor_x) / vehicle.length
         tip = m.modes.shape([1.0], 0)[0]
-        slope = m.modes.shape([xs], 1)[0]
+        slope = m.modes.rotation([xs])[0]
         law = (control.gain, [float(v) for v in tip], [float(v) for v in slope])
     return (
         np.ascontiguousarray(m.mass),
@@ -302,7 +304,7 @@ def direction_control_map(
     nm, z, pm = _search(vehicle, model.n, n_monitor, damping, p0_max)
     modes = vehicle.model(model.n).modes
     tip = [float(v) for v in modes.shape([1.0], 0)[0]]
-    slopes = np.ascontiguousarray(modes.shape(xs / L, 1))
+    slopes = np.ascontiguousarray(modes.rotation(xs / L))
     w1 = float(modes.lam[0] ** 2) / vehicle.time_scale
     thrust, code, ma, mb, freq, err = model.critical_map(
         tip, [float(v) for v in gs], slopes, nm, z, pm, _core.DEFAULT_REL_TOL, vehicle.force_scale, w1

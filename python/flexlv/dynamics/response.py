@@ -34,7 +34,7 @@ class TimeResponse:
     displacement : ndarray, shape (m,)
         Elastic deflection at the sensor ``y(x_s, t) = L sum phi_i(x_s) q_i``, m.
     slope : ndarray, shape (m,)
-        Bending slope at the sensor ``theta_b = sum phi_i'(x_s) q_i`` (Eq. 16), rad.
+        Elastic rotation at the sensor ``theta_b = sum psi_i(x_s) q_i`` (Eq. 16; ``psi = phi'`` on a Bernoulli-Euler segment), rad.
     q : ndarray, shape (m, n)
         Modal coordinates (non-dimensional).
     qdot : ndarray, shape (m, n)
@@ -364,7 +364,7 @@ def simulate(
         raise RuntimeError("the integrator returned no velocities")
     q, qd, ta, f = q[:rows], qd[:rows], ta[:rows], f[:rows]
     phi = model.modes.shape([xs / L], 0)[0]
-    dphi = model.modes.shape([xs / L], 1)[0]
+    dphi = model.modes.rotation([xs / L])[0]  # the section rotation (phi' on Bernoulli-Euler)
 
     i_max = int(np.argmax(s.real))
     sigma_bar = float(s.real[i_max])

@@ -610,7 +610,8 @@ class Vehicle:
         thrust_limit``), for the pitch loop.
 
         ``K = Omega^2 K_bar(P0_bar)``, ``C = Omega (diag(2 zeta_i lam_i^2) + C_joint)``,
-        ``b = phi(x_F) / (m_ref L^2)``, ``slope = phi'(x_IMU)``, ``deflection = L phi(x_IMU)``,
+        ``b = phi(x_F) / (m_ref L^2)``, ``slope = psi(x_IMU)`` (the section rotation, ``phi'`` on a
+        Bernoulli-Euler segment), ``deflection = L phi(x_IMU)``,
         with ``Omega = 1 / tau`` (formula in the core); positions ``x_imu``, ``x_force`` in m
         from the nose (default: the vehicle's).
         """
@@ -723,6 +724,11 @@ class Vehicle:
         def at(x: float, d: int) -> np.ndarray:
             return model.modes.shape([x / L], d)[0] * amp / L**d
 
+        def rotation(x: float) -> np.ndarray:
+            # the section rotation psi (phi' on a Bernoulli-Euler segment): what the IMU reads and
+            # the follower thrust's direction
+            return model.modes.rotation([x / L])[0] * amp / L
+
         return ModalVehicle(
             length=L,
             mass=self.mass,
@@ -733,10 +739,10 @@ class Vehicle:
             damping=zeta,
             extra_damping=np.asarray(model.c_joint) * omega_scale,
             imu_deflection=at(self.x_imu, 0),
-            imu_slope=at(self.x_imu, 1),
+            imu_slope=rotation(self.x_imu),
             force_deflection=at(self.x_force, 0),
             thrust_deflection=at(L, 0),
-            thrust_slope=at(L, 1),
+            thrust_slope=rotation(L),
             geometric_stiffness=np.asarray(model.g) / (m * L**2),
         )
 

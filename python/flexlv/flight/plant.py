@@ -189,7 +189,7 @@ def nulling_blend(vehicle: Vehicle, sensors: Sequence[Sensor], mode: int = 1, n_
     """The blend weights that null bending mode ``mode``'s slope (theory Eq. 9.20).
 
     For each kind of sensor present, the least-norm weights with ``sum(w) = 1`` and
-    ``sum(w phi_mode'(x)) = 0`` over the sensors of that kind (the vehicle's mode shapes,
+    ``sum(w psi_mode(x)) = 0`` (``psi`` the section rotation, ``phi'`` on a Bernoulli-Euler segment) over the sensors of that kind (the vehicle's mode shapes,
     ``mode`` = 1 the first bending mode, of a Ritz model with ``max(n_modes, mode)`` modes).
 
     Returns
@@ -213,6 +213,6 @@ def nulling_blend(vehicle: Vehicle, sensors: Sequence[Sensor], mode: int = 1, n_
         if not idx:
             continue
         xs = [se[i].x / vehicle.length for i in idx]
-        slopes = model.modes.shape(xs, 1)[:, k - 1]
+        slopes = model.modes.rotation(xs)[:, k - 1]
         w[idx] = _core.nulling_weights([float(v) for v in slopes])
     return w

@@ -63,6 +63,26 @@ class Modes:
         d = count("derivative", derivative, 0, 3)
         return self._core.shape(xa, d)
 
+    def rotation(self, x) -> np.ndarray:
+        """The section rotations ``psi_i`` at positions ``x`` from the nose: what an attitude
+        sensor or a gimbal on the section reads.
+
+        On a Bernoulli-Euler segment ``psi = phi'`` exactly (``shape(x, 1)``); on a Timoshenko
+        segment (``shear_stiffness``) the rotation field of the mode, which differs from the
+        centreline slope ``phi'`` by the shear strain (docs/theory.md §12).
+
+        Parameters
+        ----------
+        x : float or array_like
+            Positions ``x / L`` in ``[0, 1]``; at a joint the nose-side segment is used.
+
+        Returns
+        -------
+        ndarray, shape (len(x), n)
+        """
+        xa = real_array("x", x, ndim=1, lo=0.0, hi=1.0, scalar=True)
+        return self._core.rotation(xa)
+
     def plot(self, ax=None, n_points: int = 401):
         """Plot the mode shapes along the vehicle (joints dotted)."""
         import matplotlib.pyplot as plt
