@@ -161,3 +161,22 @@ def test_direction_control_sensor_reads_the_rotation():
     w_slope = modes.shape([0.3], 1)[0]
     assert np.abs(np.asarray(law[2]) - w_slope).max() > 1e-2 * np.abs(w_slope).max()
 
+
+def test_map_over_the_shear_stiffness_round_trips(tmp_path):
+    """``segments[i].shear_stiffness`` and ``rotary_inertia`` are map axes; a Timoshenko vehicle
+    travels through the map's file unchanged, and the map's thrusts are the vehicle's own."""
+    from flexlv import StabilityMap, vehicle_stability_map
+
+    v = paper(0.01, 0.05)
+    kga = [EI / (s * L * L) for s in (0.005, 0.01)]
+    m = vehicle_stability_map(v, {"segments[1].shear_stiffness": kga}, n_modes=8, progress=False)
+    assert m.vehicle.segments == v.segments
+    for k, t in zip(kga, m.thrust):
+        segs = [v.segments[0], Segment(16.0, EI, M, k, v.segments[1].rotary_inertia)]
+        ref = Vehicle(segs, v.joints, v.point_masses).critical_thrust(n_modes=8).thrust
+        assert math.isclose(t, ref, rel_tol=1e-12), (t, ref)
+    back = StabilityMap.load(m.save(tmp_path / "shear.nc"))
+    assert back.vehicle.segments == v.segments and back.vehicle.joints == v.joints
+    np.testing.assert_array_equal(back.thrust, m.thrust)
+    m2 = vehicle_stability_map(v, {"segments[0].rotary_inertia": [0.0, 1e4]}, n_modes=8, progress=False)
+    assert m2.thrust[0] != m2.thrust[1]

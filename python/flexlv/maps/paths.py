@@ -1,4 +1,5 @@
-"""Vehicle fields named by path: ``segments[i].length | ei | mass_per_length``, ``joints[i].kr |
+"""Vehicle fields named by path: ``segments[i].length | ei | mass_per_length | shear_stiffness |
+rotary_inertia``, ``joints[i].kr |
 ks | cr | cs``, ``point_masses[i].x | mass | inertia`` — the axes of the stability maps and the
 dispersed structure of :func:`flexlv.dispersions`.
 
@@ -31,7 +32,7 @@ __all__ = [
 
 #: The fields of each list of a vehicle.
 FIELDS = {
-    "segments": ("length", "ei", "mass_per_length"),
+    "segments": ("length", "ei", "mass_per_length", "shear_stiffness", "rotary_inertia"),
     "joints": ("kr", "ks", "cr", "cs"),
     "point_masses": ("x", "mass", "inertia"),
 }
@@ -40,6 +41,8 @@ UNITS = {
     ("segments", "length"): "m",
     ("segments", "ei"): "N m^2",
     ("segments", "mass_per_length"): "kg/m",
+    ("segments", "shear_stiffness"): "N",
+    ("segments", "rotary_inertia"): "kg m",
     ("joints", "kr"): "N m/rad",
     ("joints", "ks"): "N/m",
     ("joints", "cr"): "N m s/rad",
@@ -52,6 +55,8 @@ _DESCRIPTION = {
     ("segments", "length"): "segment length",
     ("segments", "ei"): "segment bending stiffness",
     ("segments", "mass_per_length"): "segment mass per length",
+    ("segments", "shear_stiffness"): "segment shear stiffness kappa G A",
+    ("segments", "rotary_inertia"): "segment rotary inertia per length",
     ("joints", "kr"): "joint rotational spring",
     ("joints", "ks"): "joint shear spring",
     ("joints", "cr"): "joint rotational dashpot",
@@ -69,7 +74,8 @@ _PAPER = {
 }
 _PATH = re.compile(r"^(segments|joints|point_masses)\[(\d{1,6})\]\.([a-z_]{1,20})$")
 _ALLOWED = (
-    "segments[i].(length|ei|mass_per_length), joints[i].(kr|ks|cr|cs), point_masses[i].(x|mass|inertia)"
+    "segments[i].(length|ei|mass_per_length|shear_stiffness|rotary_inertia), joints[i].(kr|ks|cr|cs), "
+    "point_masses[i].(x|mass|inertia)"
 )
 
 Path_ = tuple[str, int, str]
