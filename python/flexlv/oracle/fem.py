@@ -45,7 +45,9 @@ FE eigenvalues converge to the exact ones from above like h⁴ (λ⁴ = ω² err
 
 from __future__ import annotations
 
+import functools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -139,6 +141,11 @@ def _timoshenko_shapes(xi: np.ndarray, h: float, phi: float):
         axis=1,
     )
     return n, dn, p
+
+
+def _timoshenko_slopes(xi: np.ndarray, h: float, phi: float) -> np.ndarray:
+    """The centreline slopes w′ of the Timoshenko element's shapes (:func:`_timoshenko_shapes`)."""
+    return _timoshenko_shapes(xi, h, phi)[1]
 
 
 def _timoshenko_element(e: float, mu: float, h: float, gamma: float, rot: float):
@@ -437,12 +444,13 @@ class FiniteElementVehicle:
             mm[nd[2], nd[2]] += p.inertia / (m_ref * L**3)
         distributed = 0.0  # distributed mass ahead of the current element's fore end
         for (x0, h, e, mu, gam, rot), dofs in zip(elements, elem_dofs):
+            slopes: Callable[[np.ndarray, float], np.ndarray]
             if gam == 0.0 and rot == 0.0:
                 ke, me = _element_matrices(e, mu, h)
                 slopes = _hermite_slopes
             else:
                 ke, me, phi = _timoshenko_element(e, mu, h, gam, rot)
-                slopes = lambda sg, hh, phi=phi: _timoshenko_shapes(sg, hh, phi)[1]  # noqa: E731
+                slopes = functools.partial(_timoshenko_slopes, phi=phi)
             ix = np.ix_(dofs, dofs)
             kk[ix] += ke
             mm[ix] += me
