@@ -86,15 +86,32 @@ def _field(owner: str, name: str, value, *, rigid: bool = False) -> float:
 
 @dataclass(frozen=True)
 class Segment:
-    """A uniform segment: ``length`` (m), bending stiffness ``ei`` (N m^2), ``mass_per_length`` (kg/m)."""
+    """A uniform segment: ``length`` (m), bending stiffness ``ei`` (N m^2), ``mass_per_length`` (kg/m).
+
+    ``shear_stiffness`` κGA (N) and ``rotary_inertia`` ρI (kg m, per metre of length) make it a
+    Timoshenko member (shear deformation and rotary inertia of the cross-section, docs/theory.md
+    §13); ``None`` and ``0.0``, the defaults, are the Bernoulli-Euler segment (rigid in shear).
+    The ranges are the core's (a ValueError names ``segments[i].shear_stiffness``).
+    """
 
     length: float
     ei: float
     mass_per_length: float
+    shear_stiffness: float | None = None
+    rotary_inertia: float = 0.0
 
     def __post_init__(self):
-        for f in ("length", "ei", "mass_per_length"):
+        for f in ("length", "ei", "mass_per_length", "rotary_inertia"):
             object.__setattr__(self, f, _field("Segment", f, getattr(self, f)))
+        if self.shear_stiffness is not None:
+            object.__setattr__(
+                self, "shear_stiffness", _field("Segment", "shear_stiffness", self.shear_stiffness)
+            )
+
+    @property
+    def is_timoshenko(self) -> bool:
+        """True when the segment deforms in shear or has rotary inertia."""
+        return self.shear_stiffness is not None or self.rotary_inertia != 0.0
 
 
 @dataclass(frozen=True)
@@ -621,7 +638,8 @@ class Vehicle:
         thrust_limit``), for the pitch loop.
 
         ``K = Omega^2 K_bar(P0_bar)``, ``C = Omega (diag(2 zeta_i lam_i^2) + C_joint)``,
-        ``b = phi(x_F) / (m_ref L^2)``, ``slope = phi'(x_IMU)``, ``deflection = L phi(x_IMU)``,
+        ``b = phi(x_F) / (m_ref L^2)``, ``slope = psi(x_IMU)`` (the section rotation, ``phi'`` on a
+        Bernoulli-Euler segment), ``deflection = L phi(x_IMU)``,
         with ``Omega = 1 / tau`` (formula in the core); positions ``x_imu``, ``x_force`` in m
         from the nose (default: the vehicle's).
         """
@@ -734,6 +752,11 @@ class Vehicle:
         def at(x: float, d: int) -> np.ndarray:
             return model.modes.shape([x / L], d)[0] * amp / L**d
 
+        def rotation(x: float) -> np.ndarray:
+            # the section rotation psi (phi' on a Bernoulli-Euler segment): what the IMU reads and
+            # the follower thrust's direction
+            return model.modes.rotation([x / L])[0] * amp / L
+
         return ModalVehicle(
             length=L,
             mass=self.mass,
@@ -744,10 +767,10 @@ class Vehicle:
             damping=zeta,
             extra_damping=np.asarray(model.c_joint) * omega_scale,
             imu_deflection=at(self.x_imu, 0),
-            imu_slope=at(self.x_imu, 1),
+            imu_slope=rotation(self.x_imu),
             force_deflection=at(self.x_force, 0),
             thrust_deflection=at(L, 0),
-            thrust_slope=at(L, 1),
+            thrust_slope=rotation(L),
             geometric_stiffness=np.asarray(model.g) / (m * L**2),
         )
 
