@@ -28,6 +28,8 @@ pub mod flight;
 #[cfg(feature = "std")]
 pub mod integrate;
 #[cfg(feature = "std")]
+mod matvec;
+#[cfg(feature = "std")]
 pub mod parallel;
 #[cfg(feature = "std")]
 pub mod pitch;

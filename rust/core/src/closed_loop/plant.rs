@@ -255,13 +255,9 @@ impl DiscreteStep {
         for (o, g) in out.iter_mut().zip(&self.gamma) {
             *o = g * u;
         }
-        for (col, &xj) in self.phi_cols.chunks_exact(n).zip(x) {
-            if xj != 0.0 {
-                for (o, a) in out.iter_mut().zip(col) {
-                    *o += a * xj;
-                }
-            }
-        }
+        // Φ's columns in order; a zero xⱼ adds exact zeros (Φ is finite), so no branch on it
+        // (the same numbers as skipping it, up to the sign of a zero)
+        crate::matvec::add_colmajor(&self.phi_cols[..n * n], &x[..n], &mut out[..n]);
         for o in out.iter_mut() {
             if o.abs() < FLUSH_BELOW {
                 *o = 0.0;
@@ -411,5 +407,5 @@ impl ContinuousPlant {
 
 #[inline]
 pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+    crate::matvec::dot(a, b)
 }

@@ -21,7 +21,8 @@
 //!
 //! S (2N × 2N) and s₀, s₁ are the step above applied, through the LU factors, to the unit
 //! states and forces at construction. Each step is then one dense matrix–vector product on flat
-//! column-major storage, vectorised, with no dependent triangular substitutions. A force jump at
+//! column-major storage, with no dependent triangular substitutions, compiled for the size of z
+//! up to 2N = 32 (`matvec`: the accumulator in registers, the same sums in the same order). A force jump at
 //! tₙ (zero-order hold) is the aₙ of Fₙ, as in the recurrence. The default γ = ½, β = ¼ (average
 //! acceleration, the trapezoidal rule) is unconditionally stable and second-order accurate.
 
@@ -248,17 +249,13 @@ impl Stepper for Newmark {
         let f_start = check_force(f_start)?;
         let f_end = check_force(f_end)?;
         let m = self.z.len();
-        // zₙ₊₁ = s₀ Fₙ + s₁ Fₙ₊₁ + Σⱼ S[:, j] zₙ[j]  (Eq. 5.1), as column axpys that vectorise
+        // zₙ₊₁ = s₀ Fₙ + s₁ Fₙ₊₁ + Σⱼ S[:, j] zₙ[j]  (Eq. 5.1), as column axpys at the size of z
         let (s, forcing) = self.step_matrix.split_at(m * m);
         let (s0, s1) = forcing.split_at(m);
         for ((o, a), b) in self.next.iter_mut().zip(s0).zip(s1) {
             *o = a * f_start + b * f_end;
         }
-        for (col, &zj) in s.chunks_exact(m).zip(&self.z) {
-            for (o, a) in self.next.iter_mut().zip(col) {
-                *o += a * zj;
-            }
-        }
+        crate::matvec::add_colmajor(s, &self.z, &mut self.next);
         core::mem::swap(&mut self.z, &mut self.next);
         self.n_steps += 1;
         let (q, v) = self.z.split_at(m / 2);
