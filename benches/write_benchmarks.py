@@ -110,7 +110,108 @@ def _criterion(quick: bool) -> tuple[list[tuple[str, str, str]], float]:
                 f"{_fmt_time(ci['lower_bound'])} – {_fmt_time(ci['upper_bound'])}",
             )
         )
+        RAW[bench["full_id"]] = e["point_estimate"]
     return rows, time.time() - t0
+
+
+# criterion medians of this run in ns, by benchmark id (for the floors below)
+RAW: dict[str, float] = {}
+
+# The dependent operations on the per-sample chain of each recurrence (docs/theory.md §6.4 and
+# the doc comments of rust/core/src/notch): (what, its chain, the criterion row of its 4096-sample
+# block, the chain as a sum of latency_floor rows, the target in ns per sample).
+FLOORS = (
+    (
+        "adaptive notch",
+        "α(n−1) → α(n): α², then the numerator and R(n) by Estrin (mul, add; mul, add), then the division",
+        "notch_block4096/adaptive",
+        {"mul": 2, "add": 2, "div": 1},
+        8.0,
+    ),
+    (
+        "adaptive notch with fused multiply-adds",
+        "the same chain if the two multiply-add pairs were fused (not built: see below)",
+        None,
+        {"fma": 2, "div": 1},
+        8.0,
+    ),
+    (
+        "fixed notch",
+        "w(n−1) → w(n): one multiplication by α(1+β), one subtraction",
+        "notch_block4096/fixed",
+        {"mul": 1, "add": 1},
+        3.0,
+    ),
+)
+
+
+def _cpu_mhz() -> float | None:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("cpu MHz"):
+                return float(line.split(":", 1)[1])
+    except (OSError, ValueError):
+        pass
+    return None
+
+
+def _floors() -> list[str]:
+    lat = {op: RAW.get(f"latency_floor/{op}") for op in ("add", "mul", "div", "fma")}
+    if any(lat[op] is None for op in ("add", "mul", "div")):
+        return []
+    per = {op: v / 1024 for op, v in lat.items() if v is not None}  # CHAIN = 1024 per iteration
+    out = [
+        "## Latency floors of the per-sample recurrences",
+        "",
+        "A recurrence whose next value needs the previous one cannot run faster than the latency "
+        "of its dependent operations, whatever the throughput of the core. `latency_floor/*` above "
+        "times chains of 1024 dependent operations in this run (per operation: "
+        + ", ".join(f"{op} {v:.2f} ns" for op, v in per.items())
+        + "); the floor of each chain is the sum of its operations, and the ratio measured/floor "
+        "shows how much of the time is the chain itself (both measured under the same load).",
+        "",
+        "| recurrence | dependent chain per sample | floor (this run) | in additions | measured "
+        "| measured/floor | target | the target needs one addition ≤ |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for what, chain, row, ops, target in FLOORS:
+        if any(op not in per for op in ops):
+            continue
+        floor = sum(k * per[op] for op, k in ops.items())
+        adds = floor / per["add"]
+        meas = RAW.get(row) / 4096 if row and row in RAW else None
+        m = f"{meas:.2f} ns" if meas else "—"
+        r = f"{meas / floor:.2f}" if meas else "—"
+        ops_s = " + ".join(f"{k}·{op}" for op, k in ops.items())
+        out.append(
+            f"| {what} | {chain} ({ops_s}) | {floor:.2f} ns | {adds:.1f} | {m} | {r} | {target:g} ns "
+            f"| {target / adds:.2f} ns |"
+        )
+    mhz = _cpu_mhz()
+    out += [
+        "",
+        f"One addition takes {per['add']:.2f} ns in this run"
+        + (
+            f"; its latency is a few cycles (3 on current x86-64 cores), {3e3 / mhz:.2f} ns at the "
+            f"{mhz:.0f} MHz /proc/cpuinfo reports"
+            if mhz
+            else ""
+        )
+        + ". A target that needs a shorter addition than the core has cannot be met by any "
+        "ordering of the same recurrence.",
+    ]
+    out += [
+        "",
+        "The adaptive notch's chain already has the fewest dependent operations its update "
+        "allows (the products with α(n−1) taken last, Eq. 6.4.8): two multiply-add levels and "
+        "one division, which alone costs several additions. Fusing the multiply-adds would "
+        "shorten the chain by the latency of two additions, but the portable (x86-64 baseline) "
+        "build has no FMA, and a second, FMA-only numerical path would break the tested identity "
+        "of block and sample-by-sample processing. The fixed notch's chain is one multiplication "
+        "and one addition; what it takes above that is the per-sample input check and the loop.",
+        "",
+    ]
+    return out
 
 
 def _python_benches(quick: bool) -> list[tuple[str, str, float]]:
@@ -167,6 +268,7 @@ def main(argv: list[str] | None = None) -> int:
         "|---|---|---|",
         *[f"| `{n}` | {m} | {ci} |" for n, m, ci in rows],
         "",
+        *_floors(),
         "## Python API beside its baselines",
         "",
         "Each script times flexlv's public call and the same computation written plainly with "

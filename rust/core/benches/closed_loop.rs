@@ -8,6 +8,10 @@ use flexlv_core::pitch::{Actuator, Biquad, Controller, RigidPitch};
 use flexlv_core::vehicle::{Joint, Segment, Vehicle, VehicleRitz};
 use std::hint::black_box;
 
+mod common;
+use common::ThreadCpuTime;
+use criterion::measurement::WallTime;
+
 fn setup() -> (LoopConfig, ElasticModel) {
     // the paper's vehicle in SI at P0 = 102 EI/L², IMU at 0.04 L, force at the tail
     let (ei, m, l) = (8.1997e10, 1500.0, 20.0);
@@ -72,5 +76,20 @@ fn bench(c: &mut Criterion) {
     });
 }
 
+/// The same control sample in thread CPU time (a loaded, shared machine inflates it far less).
+fn bench_cpu(c: &mut Criterion<ThreadCpuTime>) {
+    let (cfg, el) = setup();
+    let af = Airframe::paper(&cfg.rigid, cfg.force_per_rad, Some(&el)).unwrap();
+    let mut lp = ClosedLoop::new(cfg, &af).unwrap();
+    c.bench_function("loop step cpu (8 modes, adaptive notch)", |b| {
+        b.iter(|| black_box(lp.step(black_box(0.0035))))
+    });
+}
+
 criterion_group!(benches, bench);
-criterion_main!(benches);
+criterion_group! {
+    name = benches_cpu;
+    config = Criterion::default().with_measurement(ThreadCpuTime { wall: WallTime });
+    targets = bench_cpu
+}
+criterion_main!(benches, benches_cpu);

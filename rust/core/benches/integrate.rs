@@ -4,48 +4,13 @@
 //! Group `integrate_step` measures wall time; `integrate_step_cpu` measures the same N = 8 work in
 //! thread CPU time (`CLOCK_THREAD_CPUTIME_ID`), which a machine shared with other jobs inflates
 //! far less.
-use criterion::measurement::{Measurement, ValueFormatter, WallTime};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use flexlv_core::integrate::{ModalSystem, Newmark, NewmarkParams, Rk4, Stepper};
 use std::hint::black_box;
 
-/// Thread CPU time in ns.
-struct ThreadCpuTime {
-    wall: WallTime,
-}
-
-fn thread_cpu_ns() -> f64 {
-    let mut ts = libc::timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: `ts` is a valid out-pointer; the clock id is a constant supported on Linux.
-    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
-    ts.tv_sec as f64 * 1e9 + ts.tv_nsec as f64
-}
-
-impl Measurement for ThreadCpuTime {
-    type Intermediate = f64;
-    type Value = f64;
-    fn start(&self) -> f64 {
-        thread_cpu_ns()
-    }
-    fn end(&self, i: f64) -> f64 {
-        thread_cpu_ns() - i
-    }
-    fn add(&self, a: &f64, b: &f64) -> f64 {
-        a + b
-    }
-    fn zero(&self) -> f64 {
-        0.0
-    }
-    fn to_f64(&self, v: &f64) -> f64 {
-        *v
-    }
-    fn formatter(&self) -> &dyn ValueFormatter {
-        self.wall.formatter()
-    }
-}
+mod common;
+use common::ThreadCpuTime;
+use criterion::measurement::WallTime;
 
 fn system(n: usize, damped: bool) -> ModalSystem {
     let k: Vec<f64> = (0..n * n)
@@ -122,6 +87,15 @@ fn bench_steps_cpu(c: &mut Criterion<ThreadCpuTime>) {
                 nm.step(black_box(f), black_box(f)).unwrap();
             }
             black_box(nm.q()[0])
+        })
+    });
+    // the whole-grid run as the binding calls it: 1000 steps, q written per step
+    let forces: Vec<f64> = (0..=STEPS).map(|j| (j as f64 * 1e-3).sin()).collect();
+    let mut q_out = vec![0.0; (STEPS as usize + 1) * 8];
+    g.bench_function("newmark/n8_run", |bch| {
+        bch.iter(|| {
+            nm.set_state(0.0, &[1e-3; 8], &[0.0; 8], 0.0).unwrap();
+            black_box(nm.run(black_box(&forces), None, &mut q_out, None).unwrap())
         })
     });
     let mut rk = Rk4::new(&sys, 1e-5).unwrap();

@@ -3,6 +3,10 @@
 //! over a 4096-sample block. Run: `cargo bench -p flexlv-core --bench notch`.
 use std::hint::black_box;
 
+mod common;
+use common::ThreadCpuTime;
+use criterion::measurement::WallTime;
+
 use criterion::{criterion_group, BatchSize, Criterion, Throughput};
 use flexlv_core::notch::{
     AdaptiveNotch, AdaptiveNotchCascade, AdaptiveNotchConfig, NotchCascadeConfig,
@@ -137,10 +141,94 @@ fn best_of_blocks() {
     );
 }
 
-criterion_group!(notch_benches, benches);
+/// The latency floor of one dependent operation on this core: chains of `CHAIN` dependent f64
+/// additions, multiplications and divisions (and fused multiply-adds where the CPU has them).
+/// A recurrence cannot run faster than (its dependent operations) × (their latency): the
+/// per-sample floor of the notches in docs/benchmarks.md is read off these numbers.
+const CHAIN: usize = 1024;
+
+fn latency_floor(c: &mut Criterion) {
+    let mut g = c.benchmark_group("latency_floor");
+    g.throughput(Throughput::Elements(CHAIN as u64));
+    g.bench_function("add", |b| {
+        b.iter(|| {
+            let (mut v, d) = (black_box(1.0f64), black_box(1e-300));
+            for _ in 0..CHAIN {
+                v += d;
+            }
+            v
+        })
+    });
+    g.bench_function("mul", |b| {
+        b.iter(|| {
+            let (mut v, m) = (black_box(1.0f64), black_box(1.0 + 1e-16));
+            for _ in 0..CHAIN {
+                v *= m;
+            }
+            v
+        })
+    });
+    g.bench_function("div", |b| {
+        b.iter(|| {
+            let (mut v, m) = (black_box(1.0f64), black_box(1.0 + 1e-16));
+            for _ in 0..CHAIN {
+                v /= m;
+            }
+            v
+        })
+    });
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("fma") {
+        #[target_feature(enable = "fma")]
+        fn fma_chain(v: f64, m: f64, a: f64) -> f64 {
+            let mut v = v;
+            for _ in 0..CHAIN {
+                v = v.mul_add(m, a);
+            }
+            v
+        }
+        g.bench_function("fma", |b| {
+            // SAFETY: the CPU has FMA (checked above)
+            b.iter(|| unsafe {
+                fma_chain(black_box(1.0), black_box(1.0 + 1e-16), black_box(1e-300))
+            })
+        });
+    }
+    g.finish();
+}
+
+/// The 4096-sample blocks in thread CPU time (a loaded, shared machine inflates it far less).
+fn blocks_cpu(c: &mut Criterion<ThreadCpuTime>) {
+    let x = signal(BLOCK);
+    let mut out = vec![0.0; BLOCK];
+    let coeffs = NotchCoefficients::new(50.0, 10.0, FS).unwrap();
+    let mut state = NotchState::default();
+    let mut notch = AdaptiveNotch::new(AdaptiveNotchConfig::new(FS, 40.0, 10.0)).unwrap();
+    let mut g = c.benchmark_group("notch_block4096_cpu");
+    g.throughput(Throughput::Elements(BLOCK as u64));
+    g.bench_function("fixed", |b| {
+        b.iter(|| {
+            state
+                .process_block(&coeffs, black_box(&x), &mut out)
+                .unwrap()
+        })
+    });
+    g.bench_function("adaptive", |b| {
+        b.iter(|| notch.process_block(black_box(&x), &mut out).unwrap())
+    });
+    g.finish();
+}
+
+criterion_group!(notch_benches, benches, latency_floor);
+criterion_group! {
+    name = notch_benches_cpu;
+    config = Criterion::default().with_measurement(ThreadCpuTime { wall: WallTime });
+    targets = blocks_cpu
+}
 
 fn main() {
     notch_benches();
+    notch_benches_cpu();
     best_of_blocks();
     Criterion::default().configure_from_args().final_summary();
 }

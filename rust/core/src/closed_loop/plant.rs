@@ -252,17 +252,15 @@ impl DiscreteStep {
     #[inline]
     pub fn apply(&self, x: &[f64], u: f64, out: &mut [f64]) {
         let n = self.n;
-        for (o, g) in out.iter_mut().zip(&self.gamma) {
-            *o = g * u;
-        }
-        // Φ's columns in order; a zero xⱼ adds exact zeros (Φ is finite), so no branch on it
-        // (the same numbers as skipping it, up to the sign of a zero)
-        crate::matvec::add_colmajor(&self.phi_cols[..n * n], &x[..n], &mut out[..n]);
-        for o in out.iter_mut() {
-            if o.abs() < FLUSH_BELOW {
-                *o = 0.0;
-            }
-        }
+        // Γu, then Φ's columns in order (a zero xⱼ adds exact zeros, Φ being finite: the same
+        // numbers as skipping it, up to the sign of a zero), then the flush
+        crate::matvec::affine(
+            &self.phi_cols[..n * n],
+            &x[..n],
+            |i| self.gamma[i] * u,
+            |v| if v.abs() < FLUSH_BELOW { 0.0 } else { v },
+            &mut out[..n],
+        );
     }
 
     fn from_exponential(a: &DMatrix<f64>, b: &[f64], t: f64) -> CoreResult<Self> {

@@ -21,10 +21,20 @@ struct PlantStepper {
     c_rigid: Vec<f64>,
     c_slope: Vec<f64>,
     c_defl: Vec<f64>,
+    /// the five output rows above interleaved for one pass (`matvec::rows8`)
+    c_out: Vec<f64>,
     second_order: bool,
 }
 
 impl PlantStepper {
+    /// (θT, θ̇T, θ, θb, deflection) of the current state: the dot products with c_theta, c_rate,
+    /// c_rigid, c_slope, c_defl in one pass, each the same sum as `dot`.
+    #[inline]
+    fn outputs(&self) -> [f64; 5] {
+        let y = crate::matvec::rows8(&self.c_out, &self.x);
+        [y[0], y[1], y[2], y[3], y[4]]
+    }
+
     fn new(p: &ContinuousPlant, t: f64, substeps: usize) -> CoreResult<Self> {
         let h = t / substeps as f64;
         Ok(Self {
@@ -39,6 +49,10 @@ impl PlantStepper {
             c_rigid: p.c_rigid.clone(),
             c_slope: p.c_slope.clone(),
             c_defl: p.c_defl.clone(),
+            c_out: crate::matvec::interleave_rows(
+                &[&p.c_theta, &p.c_rate, &p.c_rigid, &p.c_slope, &p.c_defl],
+                p.dim(),
+            ),
             second_order: p.actuator_states == 2,
         })
     }
@@ -302,9 +316,8 @@ impl ClosedLoop {
     /// control, then advance the plant to t_(n+1). Returns the sample at t_n.
     #[inline]
     pub fn step(&mut self, theta_ref: f64) -> Sample {
+        let [theta_t, rate_t, theta, theta_b, deflection] = self.plant.outputs();
         let x = &self.plant.x;
-        let theta_t = dot(&self.plant.c_theta, x);
-        let rate_t = dot(&self.plant.c_rate, x);
         let (mut zt, mut zr) = (theta_t, rate_t);
         if let Some(f) = &self.cfg.rolloff {
             zt = self.lp[0].process(f, zt);
@@ -347,11 +360,11 @@ impl ClosedLoop {
             time: self.n as f64 * self.period,
             delta: x[DELTA],
             delta_cmd: u,
-            theta: dot(&self.plant.c_rigid, x),
-            theta_b: dot(&self.plant.c_slope, x),
+            theta,
+            theta_b,
             theta_t,
             rate_t,
-            deflection: dot(&self.plant.c_defl, x),
+            deflection,
             notch_frequency,
             residual,
         };

@@ -252,10 +252,13 @@ impl Stepper for Newmark {
         // zₙ₊₁ = s₀ Fₙ + s₁ Fₙ₊₁ + Σⱼ S[:, j] zₙ[j]  (Eq. 5.1), as column axpys at the size of z
         let (s, forcing) = self.step_matrix.split_at(m * m);
         let (s0, s1) = forcing.split_at(m);
-        for ((o, a), b) in self.next.iter_mut().zip(s0).zip(s1) {
-            *o = a * f_start + b * f_end;
-        }
-        crate::matvec::add_colmajor(s, &self.z, &mut self.next);
+        crate::matvec::affine(
+            s,
+            &self.z,
+            |i| s0[i] * f_start + s1[i] * f_end,
+            |v| v,
+            &mut self.next,
+        );
         core::mem::swap(&mut self.z, &mut self.next);
         self.n_steps += 1;
         let (q, v) = self.z.split_at(m / 2);
