@@ -278,21 +278,15 @@ impl DiscreteStep {
     #[inline]
     pub fn apply(&self, x: &[f64], u: f64, out: &mut [f64]) {
         let n = self.n;
-        for (o, g) in out.iter_mut().zip(&self.gamma) {
-            *o = g * u;
-        }
-        for (col, &xj) in self.phi_cols.chunks_exact(n).zip(x) {
-            if xj != 0.0 {
-                for (o, a) in out.iter_mut().zip(col) {
-                    *o += a * xj;
-                }
-            }
-        }
-        for o in out.iter_mut() {
-            if o.abs() < FLUSH_BELOW {
-                *o = 0.0;
-            }
-        }
+        // Γu, then Φ's columns in order (a zero xⱼ adds exact zeros, Φ being finite: the same
+        // numbers as skipping it, up to the sign of a zero), then the flush
+        crate::matvec::affine(
+            &self.phi_cols[..n * n],
+            &x[..n],
+            |i| self.gamma[i] * u,
+            |v| if v.abs() < FLUSH_BELOW { 0.0 } else { v },
+            &mut out[..n],
+        );
     }
 
     fn from_exponential(a: &DMatrix<f64>, b: &[f64], t: f64) -> CoreResult<Self> {
@@ -470,5 +464,5 @@ impl ContinuousPlant {
 
 #[inline]
 pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+    crate::matvec::dot(a, b)
 }
