@@ -2,12 +2,12 @@
 //!
 //! All core errors are mapped to Python exceptions here, in one place (`From<CoreErrorPy> for
 //! PyErr`): bad input → `ValueError`, non-convergence → `flexlv.ConvergenceError`, a diverging
-//! integration → `flexlv.DivergenceError`. Every stage registers its functions and classes from
+//! integration → `flexlv.DivergenceError`, work stopped on request (Ctrl-C) → `KeyboardInterrupt`. Every stage registers its functions and classes from
 //! its own file under `src/bind/`.
 
 use flexlv_core::CoreError;
 use pyo3::create_exception;
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
 mod bind;
@@ -43,6 +43,7 @@ impl From<CoreErrorPy> for PyErr {
             }
             CoreError::NoConvergence { .. } => ConvergenceError::new_err(msg),
             CoreError::Diverged { .. } => DivergenceError::new_err(msg),
+            CoreError::Interrupted => PyKeyboardInterrupt::new_err(msg),
         }
     }
 }

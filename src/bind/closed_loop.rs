@@ -4,10 +4,11 @@
 //! [`PyMarginTable`]. The defaults live in the core (`_core.loop_defaults()`).
 
 use flexlv_core::closed_loop::{
-    analyse, default_forgetting, frequency_response, margins_batch, margins_sweep,
-    margins_sweep_given, notch_target, open_loop, sample_count, simulate, vehicle_defaults,
-    AdaptiveNotchConfig, Airframe, ElasticModel, Layout, LoopConfig, MarginCriteria, NotchCentre,
-    NotchMode, SweepPoint, VehicleSource, DEFAULT_CRITERIA, DEFAULT_LOOP, MAX_BATCH, MAX_SAMPLES,
+    analyse, default_forgetting, frequency_response, margins_batch_until,
+    margins_sweep_given_until, margins_sweep_until, notch_target, open_loop, sample_count,
+    simulate_until, vehicle_defaults, AdaptiveNotchConfig, Airframe, ElasticModel, Layout,
+    LoopConfig, MarginCriteria, NotchCentre, NotchMode, SweepPoint, VehicleSource,
+    DEFAULT_CRITERIA, DEFAULT_LOOP, MAX_BATCH, MAX_SAMPLES,
 };
 use flexlv_core::pitch::{
     Actuator, ActuatorDynamics, Biquad, Controller, FlightCondition, RigidPitch,
@@ -602,9 +603,9 @@ fn loop_simulate<'py>(
     let reference: Vec<f64> = reference.map(|r| r.as_array().to_vec()).unwrap_or_default();
     let init: Option<Vec<f64>> = initial.map(|x| x.as_array().to_vec());
     let af = &airframe.core;
-    let resp = py
-        .detach(|| simulate(cfg, af, t_end, &reference, init.as_deref()))
-        .map_err(CoreErrorPy)?;
+    let resp = super::interruptible_all(py, |cancel| {
+        simulate_until(cfg, af, t_end, &reference, init.as_deref(), cancel)
+    })?;
     let arr = |v: Vec<f64>| PyArray1::from_vec(py, v).unbind();
     Ok(PyLoopRun {
         time: arr(resp.time),
@@ -753,9 +754,9 @@ fn loop_margins(
     let afs: Vec<Airframe> = airframes.iter().map(|a| a.core.clone()).collect();
     let cfg = config.core;
     let crit = criteria.core();
-    let res = py
-        .detach(|| margins_batch(&cfg, &afs, &notch_frequency, &crit))
-        .map_err(CoreErrorPy)?;
+    let res = super::interruptible_all(py, |cancel| {
+        margins_batch_until(&cfg, &afs, &notch_frequency, &crit, cancel)
+    })?;
     margin_table(py, &res)
 }
 
@@ -812,9 +813,9 @@ fn loop_margins_sweep(
     let cfg = config.core;
     let crit = criteria.core();
     let nc = centre(notch_frequency, dominant);
-    let pts = py
-        .detach(|| margins_sweep(&cfg, &source, &p0s, nc, min_frequency, &crit))
-        .map_err(CoreErrorPy)?;
+    let pts = super::interruptible_all(py, |cancel| {
+        margins_sweep_until(&cfg, &source, &p0s, nc, min_frequency, &crit, cancel)
+    })?;
     sweep_result(py, pts)
 }
 
@@ -835,9 +836,9 @@ fn loop_margins_given<'py>(
     let cfg = config.core;
     let crit = criteria.core();
     let nc = centre(notch_frequency, dominant);
-    let pts = py
-        .detach(|| margins_sweep_given(&cfg, &els, nc, min_frequency, &crit))
-        .map_err(CoreErrorPy)?;
+    let pts = super::interruptible_all(py, |cancel| {
+        margins_sweep_given_until(&cfg, &els, nc, min_frequency, &crit, cancel)
+    })?;
     sweep_result(py, pts)
 }
 

@@ -161,7 +161,7 @@ impl PyThrustModel {
         rel_tol: f64,
         force_scale: f64,
         omega1: f64,
-    ) -> PyCoreResult<(
+    ) -> PyResult<(
         Bound<'py, PyArray2<f64>>,
         Bound<'py, PyArray2<i8>>,
         Bound<'py, PyArray2<i64>>,
@@ -177,7 +177,10 @@ impl PyThrustModel {
             .collect();
         let o = options(n_monitor, damping, p0_max, rel_tol);
         let given = &self.given;
-        let out = py.detach(|| critical_force_map(given, &tip, &gains, &s, &o))?;
+        let (out, raised) = super::interruptible(py, |cancel| {
+            critical_force_map(given, &tip, &gains, &s, &o, cancel)
+        });
+        let out = out.map_err(crate::CoreErrorPy)?;
         let shape = (gains.len(), s.len());
         let mut thrust = Array2::from_elem(shape, f64::NAN);
         let mut code = Array2::from_elem(shape, CODE_FAILED);
@@ -200,14 +203,15 @@ impl PyThrustModel {
                 Err(e) => errors.push(e.to_string()),
             }
         }
-        Ok((
+        let out = (
             thrust.into_pyarray(py),
             code.into_pyarray(py),
             ma.into_pyarray(py),
             mb.into_pyarray(py),
             freq.into_pyarray(py),
             errors,
-        ))
+        );
+        super::finish_interruptible(py, out, raised)
     }
     /// (M⁻¹K(T0), M⁻¹(G − F_c), M⁻¹C) at the mean thrust `thrust` (P0_bar).
     #[allow(clippy::type_complexity)]
@@ -254,10 +258,12 @@ impl PyThrustModel {
         amplitude: f64,
         frequency: f64,
         tol: f64,
-    ) -> PyCoreResult<(Bound<'py, PyArray1<Complex64>>, f64, usize, f64)> {
+    ) -> PyResult<(Bound<'py, PyArray1<Complex64>>, f64, usize, f64)> {
         let o = FloquetOptions { tol };
         let sys = &self.system;
-        let r = py.detach(|| sys.floquet(thrust, amplitude, frequency, &o))?;
+        let r = super::interruptible_all(py, |cancel| {
+            sys.floquet_until(thrust, amplitude, frequency, &o, cancel)
+        })?;
         Ok((
             to_c(r.multipliers).into_pyarray(py),
             r.ln_rho,
@@ -276,7 +282,7 @@ impl PyThrustModel {
         amplitudes: PyReadonlyArray1<'py, f64>,
         frequencies: PyReadonlyArray1<'py, f64>,
         tol: f64,
-    ) -> PyCoreResult<(
+    ) -> PyResult<(
         Bound<'py, PyArray2<Complex64>>,
         Bound<'py, PyArray1<f64>>,
         Bound<'py, PyArray1<i64>>,
@@ -287,7 +293,9 @@ impl PyThrustModel {
         let f = frequencies.as_array().to_vec();
         let o = FloquetOptions { tol };
         let sys = &self.system;
-        let out = py.detach(|| sys.floquet_many(thrust, &a, &f, &o))?;
+        let (out, raised) =
+            super::interruptible(py, |cancel| sys.floquet_many(thrust, &a, &f, &o, cancel));
+        let out = out.map_err(crate::CoreErrorPy)?;
         let (k, m) = (out.len(), 2 * sys.n());
         let nan = Complex64::new(f64::NAN, f64::NAN);
         let mut mult = Array2::from_elem((k, m), nan);
@@ -309,13 +317,14 @@ impl PyThrustModel {
                 Err(e) => reasons.push(e.to_string()),
             }
         }
-        Ok((
+        let out = (
             mult.into_pyarray(py),
             ln_rho.into_pyarray(py),
             steps.into_pyarray(py),
             error.into_pyarray(py),
             reasons,
-        ))
+        );
+        super::finish_interruptible(py, out, raised)
     }
     /// The response from (q0, qdot0) at t0: (t, q (samples, N), qdot, diverged_at or None).
     #[pyo3(signature = (thrust, amplitude, frequency, q0, qdot0, t0, dt, n_steps, stride, method, divergence_bound))]

@@ -449,7 +449,9 @@ fn converged_critical_force(
 /// P0cr of many jointed beams in parallel (rayon, GIL released; safe in forked children).
 ///
 /// A configuration whose solve fails is the outcome "failed" (code -2) with its reason in
-/// `error`; stable up to `p0_max` is "none" (code -1, p0 = inf).
+/// `error`; stable up to `p0_max` is "none" (code -1, p0 = inf). Ctrl-C stops it within one
+/// configuration's time: `KeyboardInterrupt` whose `partial` is the batch, the configurations
+/// not started "failed" with the reason "not computed: interrupted (Ctrl-C)".
 #[pyfunction]
 #[pyo3(signature = (l1, kr, ks, n_modes=8, n_monitor=DEFAULT_N_MONITOR, p0_max=DEFAULT_P0_MAX, rel_tol=DEFAULT_REL_TOL))]
 #[allow(clippy::too_many_arguments)]
@@ -491,7 +493,9 @@ fn critical_force_many<'py>(
         Vehicle::jointed_beam(c.l1, c.kr, c.ks).map_err(CoreErrorPy)?;
     }
     o.validate(n_modes).map_err(CoreErrorPy)?;
-    let res = py.detach(|| stability::critical_force_many(&configs, n_modes, &o));
+    let (res, raised) = super::interruptible(py, |cancel| {
+        stability::critical_force_many(&configs, n_modes, &o, cancel)
+    });
     let n = res.len();
     let mut out = PyCriticalForceBatch {
         p0: Vec::with_capacity(n),
@@ -521,7 +525,7 @@ fn critical_force_many<'py>(
             }
         }
     }
-    Ok(out)
+    super::finish_interruptible(py, out, raised)
 }
 
 /// The paper's jointed beam (validated): the vehicle preset, as a `VehicleStructure`.

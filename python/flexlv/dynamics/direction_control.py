@@ -286,6 +286,9 @@ def direction_control_map(
     ------
     TypeError, ValueError
         A bad argument (gains outside ``|gain| <= MAX_GAIN``, a sensor off the vehicle, ...).
+    KeyboardInterrupt
+        On Ctrl-C, within one point's time; its ``partial`` is the map of the points finished
+        by then (the others ``"failed"`` with the error ``"not computed: interrupted (Ctrl-C)"``).
     """
     vehicle = _vehicle(vehicle)
     g = _core.MAX_GAIN
@@ -304,17 +307,28 @@ def direction_control_map(
     tip = [float(v) for v in modes.shape([1.0], 0)[0]]
     slopes = np.ascontiguousarray(modes.shape(xs / L, 1))
     w1 = float(modes.lam[0] ** 2) / vehicle.time_scale
-    thrust, code, ma, mb, freq, err = model.critical_map(
-        tip, [float(v) for v in gs], slopes, nm, z, pm, _core.DEFAULT_REL_TOL, vehicle.force_scale, w1
-    )
-    kind = np.vectorize(_KIND.__getitem__, otypes=[object])(code).astype(str)
-    return ControlledThrustMap(
-        gains=gs,
-        sensor_x=xs,
-        thrust=thrust,
-        kind=kind,
-        modes=np.stack([ma, mb], axis=-1),
-        frequency=freq,
-        error=np.asarray(err, dtype=str).reshape(code.shape),
-        n_modes=model.n,
-    )
+
+    def result(arrays) -> ControlledThrustMap:
+        thrust, code, ma, mb, freq, err = arrays
+        kind = np.vectorize(_KIND.__getitem__, otypes=[object])(code).astype(str)
+        return ControlledThrustMap(
+            gains=gs,
+            sensor_x=xs,
+            thrust=thrust,
+            kind=kind,
+            modes=np.stack([ma, mb], axis=-1),
+            frequency=freq,
+            error=np.asarray(err, dtype=str).reshape(code.shape),
+            n_modes=model.n,
+        )
+
+    try:
+        arrays = model.critical_map(
+            tip, [float(v) for v in gs], slopes, nm, z, pm, _core.DEFAULT_REL_TOL, vehicle.force_scale, w1
+        )
+    except KeyboardInterrupt as stop:
+        # the points finished before Ctrl-C; the others "failed", "not computed: interrupted"
+        if hasattr(stop, "partial"):
+            stop.partial = result(stop.partial)
+        raise
+    return result(arrays)

@@ -217,6 +217,13 @@ def critical_force_points(
         0 flutter, 1 divergence, -1 none, -2 failed), ``mode_a``, ``mode_b`` (1-based),
         ``frequency`` (``omega / omega_1(0)``), and ``error`` (the reason of each failed
         configuration, "" elsewhere).
+
+    Raises
+    ------
+    KeyboardInterrupt
+        On Ctrl-C, within one configuration's time; its ``partial`` is the batch of the
+        configurations finished by then (the others failed, with the error
+        ``"not computed: interrupted (Ctrl-C)"``).
     """
     arrays = [real_array(name, v, ndim=1, finite=False) for name, v in (("l1", l1), ("kr", kr), ("ks", ks))]
     n = count("n_modes", n_modes, 1, MAX_MODES)

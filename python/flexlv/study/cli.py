@@ -269,3 +269,9 @@ def main(argv: list[str] | None = None) -> int:
         where = f" {exc.filename!r}" if exc.filename else ""
         print(f"flexlv: error:{where} {exc.strerror or exc}", file=sys.stderr)
         return 1
+    except KeyboardInterrupt:  # Ctrl-C: the long calls stop within a second, the finished
+        # chunks are in the checkpoint (map, dispersions): a rerun resumes from them
+        print(
+            "flexlv: interrupted (Ctrl-C); map and dispersions resume from their checkpoint", file=sys.stderr
+        )
+        return 130

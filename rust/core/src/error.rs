@@ -33,6 +33,9 @@ pub enum CoreError {
         /// the time at which the state stopped being finite or exceeded the bound
         time: f64,
     },
+    /// The caller asked the work to stop (Ctrl-C) before this part of it was done
+    /// ([`crate::parallel::Cancel`]).
+    Interrupted,
 }
 
 /// Shorthand for `Result<T, CoreError>`.
@@ -53,6 +56,7 @@ impl fmt::Display for CoreError {
             CoreError::InvalidInput { name, reason } => write!(f, "invalid {name}: {reason}"),
             CoreError::NoConvergence { what } => write!(f, "{what} did not converge"),
             CoreError::Diverged { time } => write!(f, "the response diverged at t = {time}"),
+            CoreError::Interrupted => f.write_str("not computed: interrupted (Ctrl-C)"),
         }
     }
 }

@@ -856,18 +856,20 @@ pub struct Configuration {
 
 /// P0cr of many configurations in parallel (rayon; faer runs sequentially inside).
 /// Each entry is computed exactly as a single [`critical_force`] call would. Safe in a forked
-/// child process (the process's pool, [`crate::parallel`]).
+/// child process (the process's pool, [`crate::parallel`]). Once `cancel` is set no further
+/// configuration starts: those are `Err(Interrupted)`, every finished one is kept.
 pub fn critical_force_many(
     configs: &[Configuration],
     n_modes: usize,
     opts: &CriticalOptions,
+    cancel: &crate::parallel::Cancel,
 ) -> Vec<CoreResult<Critical>> {
     let one = |c: &Configuration| -> CoreResult<Critical> {
         let beam = Vehicle::jointed_beam(c.l1, c.kr, c.ks)?;
         let model = VehicleRitz::new(&beam, n_modes)?;
         critical_force(&model, opts)
     };
-    crate::parallel::map(configs, one)
+    crate::parallel::map_results_until(configs, cancel, one)
 }
 
 #[cfg(test)]

@@ -500,6 +500,19 @@ pub fn margins_batch(
     notch_frequency: &[Option<f64>],
     criteria: &MarginCriteria,
 ) -> CoreResult<Vec<LoopMargins>> {
+    let never = crate::parallel::Cancel::never();
+    margins_batch_until(cfg, airframes, notch_frequency, criteria, never)
+}
+
+/// [`margins_batch`] that stops when `cancel` is set: no operating point starts after it, and
+/// the batch is [`CoreError::Interrupted`].
+pub fn margins_batch_until(
+    cfg: &LoopConfig,
+    airframes: &[Airframe],
+    notch_frequency: &[Option<f64>],
+    criteria: &MarginCriteria,
+    cancel: &crate::parallel::Cancel,
+) -> CoreResult<Vec<LoopMargins>> {
     if notch_frequency.len() != airframes.len() {
         return Err(CoreError::InvalidInput {
             name: "notch_frequency",
@@ -517,7 +530,7 @@ pub fn margins_batch(
         .iter()
         .zip(notch_frequency.iter().copied())
         .collect();
-    crate::parallel::map(&jobs, |(a, nf)| margins(cfg, a, *nf, criteria))
+    crate::parallel::map_results_until(&jobs, cancel, |(a, nf)| margins(cfg, a, *nf, criteria))
         .into_iter()
         .collect()
 }

@@ -40,13 +40,15 @@ pub use defaults::{
 pub use elastic::ElasticModel;
 pub use linear::{analyse, LinearAnalysis};
 pub use margins::{
-    elastic_modes, frequency_response, margins, margins_batch, LoopMargins, MarginCriteria,
-    ModeMargin, DEFAULT_CRITERIA,
+    elastic_modes, frequency_response, margins, margins_batch, margins_batch_until, LoopMargins,
+    MarginCriteria, ModeMargin, DEFAULT_CRITERIA,
 };
 pub use open_loop::{open_loop, open_loop_transfer, FrequencyResponse, LoopTransfer, OpenLoop};
 pub use plant::{Airframe, Layout};
-pub use sim::{run, sample_count, simulate, ClosedLoop, LoopResponse, Sample};
+pub use sim::{
+    run, run_until, sample_count, simulate, simulate_until, ClosedLoop, LoopResponse, Sample,
+};
 pub use sweep::{
-    margins_sweep, margins_sweep_given, notch_target, ElasticSource, NotchCentre, SweepPoint,
-    VehicleSource,
+    margins_sweep, margins_sweep_given, margins_sweep_given_until, margins_sweep_until,
+    notch_target, ElasticSource, NotchCentre, SweepPoint, VehicleSource,
 };

@@ -469,6 +469,20 @@ impl LoopResponse {
 /// stops there and reports it in [`LoopResponse::diverged_at`] (the time of the first state
 /// outside the bound); the samples kept are the ones inside it, all finite.
 pub fn run(lp: &mut ClosedLoop, n_samples: usize, reference: &[f64]) -> CoreResult<LoopResponse> {
+    run_until(lp, n_samples, reference, crate::parallel::Cancel::never())
+}
+
+/// Samples looked at between two looks at the cancel flag of [`run_until`].
+const CANCEL_STRIDE: usize = 1024;
+
+/// [`run`] that stops when `cancel` is set ([`CoreError::Interrupted`]; it looks at the flag
+/// every [`CANCEL_STRIDE`] samples).
+pub fn run_until(
+    lp: &mut ClosedLoop,
+    n_samples: usize,
+    reference: &[f64],
+    cancel: &crate::parallel::Cancel,
+) -> CoreResult<LoopResponse> {
     if !reference.is_empty() && reference.len() != n_samples {
         return Err(CoreError::InvalidInput {
             name: "reference",
@@ -490,6 +504,9 @@ pub fn run(lp: &mut ClosedLoop, n_samples: usize, reference: &[f64]) -> CoreResu
     }
     let mut out = LoopResponse::with_capacity(n_samples);
     for i in 0..n_samples {
+        if i % CANCEL_STRIDE == 0 {
+            cancel.check()?;
+        }
         let r = if reference.is_empty() {
             0.0
         } else {
@@ -542,10 +559,29 @@ pub fn simulate(
     reference: &[f64],
     initial: Option<&[f64]>,
 ) -> CoreResult<LoopResponse> {
+    simulate_until(
+        cfg,
+        airframe,
+        t_end,
+        reference,
+        initial,
+        crate::parallel::Cancel::never(),
+    )
+}
+
+/// [`simulate`] that stops when `cancel` is set ([`run_until`]).
+pub fn simulate_until(
+    cfg: LoopConfig,
+    airframe: &Airframe,
+    t_end: f64,
+    reference: &[f64],
+    initial: Option<&[f64]>,
+    cancel: &crate::parallel::Cancel,
+) -> CoreResult<LoopResponse> {
     let n = sample_count(t_end, cfg.fs)?;
     let mut lp = ClosedLoop::new(cfg, airframe)?;
     if let Some(x0) = initial {
         lp.set_initial(x0)?;
     }
-    run(&mut lp, n, reference)
+    run_until(&mut lp, n, reference, cancel)
 }

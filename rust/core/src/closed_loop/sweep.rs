@@ -92,6 +92,21 @@ pub fn margins_sweep(
     min_frequency: f64,
     criteria: &MarginCriteria,
 ) -> CoreResult<Vec<SweepPoint>> {
+    let never = crate::parallel::Cancel::never();
+    margins_sweep_until(cfg, source, p0s, notch, min_frequency, criteria, never)
+}
+
+/// [`margins_sweep`] that stops when `cancel` is set: no thrust starts after it, and the sweep
+/// is [`CoreError::Interrupted`].
+pub fn margins_sweep_until(
+    cfg: &LoopConfig,
+    source: &dyn ElasticSource,
+    p0s: &[f64],
+    notch: NotchCentre,
+    min_frequency: f64,
+    criteria: &MarginCriteria,
+    cancel: &crate::parallel::Cancel,
+) -> CoreResult<Vec<SweepPoint>> {
     cfg.validate()?;
     criteria.validate()?;
     if p0s.len() > super::defaults::MAX_BATCH {
@@ -124,7 +139,9 @@ pub fn margins_sweep(
             notch_frequency: nf,
         })
     };
-    crate::parallel::map(p0s, one).into_iter().collect()
+    crate::parallel::map_results_until(p0s, cancel, one)
+        .into_iter()
+        .collect()
 }
 
 /// [`margins_sweep`] with one given elastic model per thrust (models from outside the core).
@@ -135,6 +152,19 @@ pub fn margins_sweep_given(
     min_frequency: f64,
     criteria: &MarginCriteria,
 ) -> CoreResult<Vec<SweepPoint>> {
+    let never = crate::parallel::Cancel::never();
+    margins_sweep_given_until(cfg, models, notch, min_frequency, criteria, never)
+}
+
+/// [`margins_sweep_given`] that stops when `cancel` is set ([`margins_sweep_until`]).
+pub fn margins_sweep_given_until(
+    cfg: &LoopConfig,
+    models: &[ElasticModel],
+    notch: NotchCentre,
+    min_frequency: f64,
+    criteria: &MarginCriteria,
+    cancel: &crate::parallel::Cancel,
+) -> CoreResult<Vec<SweepPoint>> {
     // the "thrust" handed to the source is the model's index
     struct Indexed<'a>(&'a [ElasticModel]);
     impl ElasticSource for Indexed<'_> {
@@ -143,5 +173,13 @@ pub fn margins_sweep_given(
         }
     }
     let idx: Vec<f64> = (0..models.len()).map(|i| i as f64).collect();
-    margins_sweep(cfg, &Indexed(models), &idx, notch, min_frequency, criteria)
+    margins_sweep_until(
+        cfg,
+        &Indexed(models),
+        &idx,
+        notch,
+        min_frequency,
+        criteria,
+        cancel,
+    )
 }

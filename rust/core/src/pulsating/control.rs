@@ -12,8 +12,8 @@
 //! g = 1 with the sensor at the tail gives F_c = 0, the thrust on the undeformed axis
 //! (conservative, K symmetric).
 
-use super::batch_pool;
 use crate::error::{check_closed, CoreError, CoreResult};
+use crate::parallel::Cancel;
 use crate::stability::RitzMatrices;
 use crate::stability::{critical_force, Critical, CriticalOptions};
 use faer::Mat;
@@ -132,7 +132,9 @@ impl<R: RitzMatrices + ?Sized> RitzMatrices for ControlledFollower<'_, R> {
 
 /// The critical force of `model` under each (gain, sensor) pair: `gains` (length G) and the
 /// sensor slopes `slopes` (S rows of φ′(x_s), one per sensor position), row-major over (gain,
-/// sensor), computed in parallel (rayon), each entry exactly as one [`critical_force`] call.
+/// sensor), computed in parallel on the process's pool ([`crate::parallel`]), each entry exactly
+/// as one [`critical_force`] call. Once `cancel` is set no further entry starts: those are
+/// `Err(Interrupted)`, every finished one is kept.
 ///
 /// # Errors
 /// The outer error for bad vectors; a per-point error for a gain out of range or a failed solve.
@@ -142,22 +144,19 @@ pub fn critical_force_map<R: RitzMatrices + Sync + ?Sized>(
     gains: &[f64],
     slopes: &[Vec<f64>],
     opts: &CriticalOptions,
+    cancel: &Cancel,
 ) -> CoreResult<Vec<CoreResult<Critical>>> {
-    use rayon::prelude::*;
     for s in slopes {
         check_vectors(model.n(), tip, s)?;
     }
     opts.validate(model.n())?;
     let ns = slopes.len();
-    let one = |k: usize| -> CoreResult<Critical> {
+    let one = |&k: &usize| -> CoreResult<Critical> {
         let c = ControlledFollower::new(model, gains[k / ns], tip, &slopes[k % ns])?;
         critical_force(&c, opts)
     };
-    let total = gains.len() * ns;
-    Ok(match batch_pool() {
-        Some(pool) => pool.install(|| (0..total).into_par_iter().map(one).collect()),
-        None => (0..total).map(one).collect(),
-    })
+    let points: Vec<usize> = (0..gains.len() * ns).collect();
+    Ok(crate::parallel::map_results_until(&points, cancel, one))
 }
 
 #[cfg(test)]
@@ -220,7 +219,15 @@ mod tests {
         let (_, s2) = tip_slope(&r, 0.9);
         let gains = [0.0, 0.5, 1.0];
         let o = CriticalOptions::default();
-        let m = critical_force_map(&r, &tip, &gains, &[s1.clone(), s2.clone()], &o).unwrap();
+        let m = critical_force_map(
+            &r,
+            &tip,
+            &gains,
+            &[s1.clone(), s2.clone()],
+            &o,
+            Cancel::never(),
+        )
+        .unwrap();
         assert_eq!(m.len(), 6);
         for (k, got) in m.iter().enumerate() {
             let s = if k % 2 == 0 { &s1 } else { &s2 };

@@ -22,8 +22,8 @@
 //! The product is renormalised as it grows (its logarithmic scale kept), so that ln ρ stays
 //! exact for violently unstable points.
 
-use super::batch_pool;
 use crate::error::{check_closed, CoreError, CoreResult};
+use crate::parallel::Cancel;
 use crate::stability::RitzMatrices;
 use crate::stability::{check_p0, EigenWorkspace, P0_LIMIT};
 use faer::c64;
@@ -231,6 +231,7 @@ impl PulsatingSystem {
     }
 
     /// One Magnus run of `m` steps over the period: (Φ / e^scale, scale).
+    #[allow(clippy::too_many_arguments)]
     fn magnus(
         &self,
         a0: &DMatrix<f64>,
@@ -239,13 +240,15 @@ impl PulsatingSystem {
         omega: f64,
         period: f64,
         m: usize,
-    ) -> (DMatrix<f64>, f64) {
+        cancel: &Cancel,
+    ) -> CoreResult<(DMatrix<f64>, f64)> {
         let h = period / m as f64;
         let r3 = 3f64.sqrt();
         let (c1, c2) = (0.5 - r3 / 6.0, 0.5 + r3 / 6.0);
         let mut phi = DMatrix::<f64>::identity(2 * self.n, 2 * self.n);
         let mut scale = 0.0;
         for k in 0..m {
+            cancel.check()?;
             let tn = k as f64 * h;
             let g1 = (omega * (tn + c1 * h)).cos();
             let g2 = (omega * (tn + c2 * h)).cos();
@@ -257,7 +260,7 @@ impl PulsatingSystem {
                 scale += norm.ln();
             }
         }
-        (phi, scale)
+        Ok((phi, scale))
     }
 
     /// The monodromy matrix of Eq. P7 as (Φ / e^scale, scale, steps, ε).
@@ -272,6 +275,19 @@ impl PulsatingSystem {
         frequency: f64,
         opts: &FloquetOptions,
     ) -> CoreResult<(DMatrix<f64>, f64, usize, f64)> {
+        self.monodromy_until(thrust, amplitude, frequency, opts, Cancel::never())
+    }
+
+    /// [`Self::monodromy`] that stops when `cancel` is set (it looks at the flag at every
+    /// Magnus step): [`CoreError::Interrupted`].
+    pub fn monodromy_until(
+        &self,
+        thrust: f64,
+        amplitude: f64,
+        frequency: f64,
+        opts: &FloquetOptions,
+        cancel: &Cancel,
+    ) -> CoreResult<(DMatrix<f64>, f64, usize, f64)> {
         check_p0(thrust)?;
         check_amplitude(amplitude)?;
         check_frequency(frequency)?;
@@ -282,9 +298,9 @@ impl PulsatingSystem {
         let omega = 2.0 * std::f64::consts::PI * frequency;
         let period = 1.0 / frequency;
         let mut m = FIRST_STEPS;
-        let (mut coarse, mut s_coarse) = self.magnus(&a0, &b, &comm, omega, period, m);
+        let (mut coarse, mut s_coarse) = self.magnus(&a0, &b, &comm, omega, period, m, cancel)?;
         while 2 * m <= MAX_STEPS {
-            let (fine, s_fine) = self.magnus(&a0, &b, &comm, omega, period, 2 * m);
+            let (fine, s_fine) = self.magnus(&a0, &b, &comm, omega, period, 2 * m, cancel)?;
             let coarse_in_fine = coarse * (s_coarse - s_fine).exp();
             let diff = &fine - &coarse_in_fine;
             let err = diff.norm() / (15.0 * fine.norm());
@@ -311,7 +327,20 @@ impl PulsatingSystem {
         frequency: f64,
         opts: &FloquetOptions,
     ) -> CoreResult<Floquet> {
-        let (phi, scale, steps, error) = self.monodromy(thrust, amplitude, frequency, opts)?;
+        self.floquet_until(thrust, amplitude, frequency, opts, Cancel::never())
+    }
+
+    /// [`Self::floquet`] that stops when `cancel` is set ([`Self::monodromy_until`]).
+    pub fn floquet_until(
+        &self,
+        thrust: f64,
+        amplitude: f64,
+        frequency: f64,
+        opts: &FloquetOptions,
+        cancel: &Cancel,
+    ) -> CoreResult<Floquet> {
+        let (phi, scale, steps, error) =
+            self.monodromy_until(thrust, amplitude, frequency, opts, cancel)?;
         let mut ev = eigenvalues(&phi, "eigenvalues of the monodromy matrix")?;
         ev.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
         let ln_rho = ev[0].norm().ln() + scale;
@@ -325,7 +354,9 @@ impl PulsatingSystem {
         })
     }
 
-    /// [`Self::floquet`] at each (amplitudes[k], frequencies[k]), in parallel (rayon).
+    /// [`Self::floquet`] at each (amplitudes[k], frequencies[k]), in parallel on the process's
+    /// pool ([`crate::parallel`]). Once `cancel` is set no point starts and the running ones
+    /// stop: those are `Err(Interrupted)`, every finished one is kept.
     ///
     /// # Errors
     /// [`CoreError::InvalidInput`] if the two lengths differ; per point as [`Self::floquet`].
@@ -335,8 +366,8 @@ impl PulsatingSystem {
         amplitudes: &[f64],
         frequencies: &[f64],
         opts: &FloquetOptions,
+        cancel: &Cancel,
     ) -> CoreResult<Vec<CoreResult<Floquet>>> {
-        use rayon::prelude::*;
         if amplitudes.len() != frequencies.len() {
             return Err(CoreError::InvalidInput {
                 name: "frequencies",
@@ -345,12 +376,10 @@ impl PulsatingSystem {
         }
         check_p0(thrust)?;
         opts.validate()?;
-        let one = |k: usize| self.floquet(thrust, amplitudes[k], frequencies[k], opts);
-        let n = amplitudes.len();
-        Ok(match batch_pool() {
-            Some(pool) => pool.install(|| (0..n).into_par_iter().map(one).collect()),
-            None => (0..n).map(one).collect(),
-        })
+        let one =
+            |&k: &usize| self.floquet_until(thrust, amplitudes[k], frequencies[k], opts, cancel);
+        let points: Vec<usize> = (0..amplitudes.len()).collect();
+        Ok(crate::parallel::map_results_until(&points, cancel, one))
     }
 }
 
@@ -464,7 +493,9 @@ mod tests {
         );
         let bad = FloquetOptions { tol: 0.0 };
         assert_eq!(name(s.floquet(10.0, 1.0, 1.0, &bad).unwrap_err()), "tol");
-        let e = s.floquet_many(10.0, &[1.0], &[1.0, 2.0], &o).unwrap_err();
+        let e = s
+            .floquet_many(10.0, &[1.0], &[1.0, 2.0], &o, Cancel::never())
+            .unwrap_err();
         assert!(matches!(e, CoreError::InvalidInput { .. }));
     }
 }

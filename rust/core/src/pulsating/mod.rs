@@ -20,9 +20,3 @@ pub use control::{ControlledFollower, DirectionControl};
 pub use floquet::{Floquet, FloquetOptions, PulsatingSystem};
 pub use matrices::GivenMatrices;
 pub use response::{PulsatingMethod, PulsatingResponse, ResponseSpec};
-
-/// A thread pool for one batch (built per call: a pool does not survive `fork()`, and a batch
-/// is long enough for the build not to matter). `None` if no pool can be built.
-pub(crate) fn batch_pool() -> Option<rayon::ThreadPool> {
-    rayon::ThreadPoolBuilder::new().build().ok()
-}
