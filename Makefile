@@ -45,13 +45,15 @@ build-demo: $(DEPS)
 demo: build-demo
 	$(PY) -m flexlv paper --out $(OUT)
 
-# Quality gates (all must be clean).
+# Quality gates (all must be clean); stubtest checks python/flexlv/_core.pyi against the built
+# extension (classes, signatures, constants), with no allowlist.
 lint: build
 	cargo fmt --all -- --check
 	cargo clippy --workspace --all-targets --release -- -D warnings
 	$(VENV)/bin/ruff check .
 	$(VENV)/bin/ruff format --check .
 	$(VENV)/bin/mypy
+	$(PY) -m mypy.stubtest flexlv._core
 
 test-rust:
 	cargo test --release -p flexlv-core

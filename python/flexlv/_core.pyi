@@ -1,13 +1,106 @@
 """Type stub of the Rust extension ``flexlv._core`` (each stage adds its section)."""
 
 from collections.abc import Sequence
-from typing import Protocol
+from typing import Protocol, final
 
 import numpy as np
 import numpy.typing as npt
 from numpy.typing import NDArray
 
 __version__: str
+# the names the module registers (PyO3 builds the runtime list from the registrations)
+__all__ = [
+    "AdaptiveNotchCascadeCore",
+    "AdaptiveNotchCore",
+    "Airframe",
+    "CODE_DIVERGENCE",
+    "CODE_FAILED",
+    "CODE_FLUTTER",
+    "CODE_NONE",
+    "ConvergenceError",
+    "CriticalForceBatch",
+    "CriticalThrust",
+    "DEFAULT_CONVERGENCE_RTOL",
+    "DEFAULT_N_MAX",
+    "DEFAULT_N_MONITOR",
+    "DEFAULT_P0_MAX",
+    "DEFAULT_REL_TOL",
+    "DivergenceError",
+    "FLOQUET_DEFAULT_TOL",
+    "FLOQUET_FIRST_STEPS",
+    "FLOQUET_MAX_FREQUENCY",
+    "FLOQUET_MAX_STEPS",
+    "FLOQUET_MAX_TOL",
+    "FLOQUET_MIN_TOL",
+    "FlightPlant",
+    "JointedBeam",
+    "LoopConfig",
+    "LoopDefaults",
+    "LoopEigen",
+    "LoopRun",
+    "MAX_BATCH",
+    "MAX_CONVERGENCE_RTOL",
+    "MAX_DAMPING",
+    "MAX_GAIN",
+    "MAX_LAM",
+    "MAX_MODAL_FREQUENCY",
+    "MAX_MODES",
+    "MAX_REL_TOL",
+    "MAX_STIFFNESS",
+    "MIN_CONVERGENCE_RTOL",
+    "MIN_L1",
+    "MIN_REL_TOL",
+    "MIN_STIFFNESS",
+    "MarginCriteria",
+    "MarginTable",
+    "ModalModel",
+    "ModalStepper",
+    "ModalTrajectory",
+    "ModeSet",
+    "NotchFilter",
+    "OUTCOMES",
+    "OpenLoop",
+    "P0_LIMIT",
+    "RitzModel",
+    "STABLE_LN_RHO",
+    "ThrustModel",
+    "VEHICLE_MIN_PIECE",
+    "VehicleLoopDefaults",
+    "VehicleStructure",
+    "__version__",
+    "adaptive_notch_defaults",
+    "check_actuator",
+    "check_aero",
+    "check_engine",
+    "check_sensor",
+    "check_slosh",
+    "converged_critical_force",
+    "convergence",
+    "critical_force_many",
+    "flight_condition_defaults",
+    "flight_plant",
+    "integrate_modal",
+    "loop_analyse",
+    "loop_continuous_plant",
+    "loop_default_forgetting",
+    "loop_defaults",
+    "loop_frequency_response",
+    "loop_margins",
+    "loop_margins_given",
+    "loop_margins_sweep",
+    "loop_notch_target",
+    "loop_open_loop",
+    "loop_sample_count",
+    "loop_simulate",
+    "loop_vehicle_defaults",
+    "lowpass_coefficients",
+    "modal_critical_thrust",
+    "notch_coefficients",
+    "nulling_weights",
+    "pd_gains",
+    "rigid_from_flight",
+    "rigid_state_space",
+]
 
 class ConvergenceError(RuntimeError): ...
 class DivergenceError(RuntimeError): ...
@@ -21,8 +114,9 @@ def adaptive_notch_defaults() -> tuple[float, float, float, float, float, int, i
     """(forgetting, p0, p_max, hold_level, gate, outlier_run, max_sections, band_below, band_above)
     of the core's defaults."""
 
+@final
 class NotchFilter:
-    def __init__(self, f0: float, bandwidth: float, fs: float) -> None: ...
+    def __new__(cls, f0: float, bandwidth: float, fs: float) -> NotchFilter: ...
     @property
     def alpha(self) -> float: ...
     @property
@@ -34,9 +128,10 @@ class NotchFilter:
     def process(self, x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
     def reset(self) -> None: ...
 
+@final
 class AdaptiveNotchCore:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         fs: float,
         f0: float,
         bandwidth: float,
@@ -47,7 +142,7 @@ class AdaptiveNotchCore:
         f_max: float | None,
         hold_level: float,
         gate: float,
-    ) -> None: ...
+    ) -> AdaptiveNotchCore: ...
     def process(
         self, x: npt.NDArray[np.float64], record: bool = False
     ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64] | None]: ...
@@ -75,9 +170,10 @@ class AdaptiveNotchCore:
     def reset(self) -> None: ...
     def retune(self, f0: float) -> None: ...
 
+@final
 class AdaptiveNotchCascadeCore:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         fs: float,
         f0: Sequence[float],
         bandwidth: Sequence[float],
@@ -89,7 +185,7 @@ class AdaptiveNotchCascadeCore:
         hold_level: float,
         gate: float,
         min_separation: float | None,
-    ) -> None: ...
+    ) -> AdaptiveNotchCascadeCore: ...
     def process(
         self, x: npt.NDArray[np.float64], record: bool = False
     ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64] | None]: ...
@@ -129,6 +225,7 @@ class AdaptiveNotchCascadeCore:
 
 # --- structure: modes, Ritz matrices, stability ---------------------------------------
 # --- structure: the vehicle's modes, Ritz model, critical thrust (src/bind/structure.rs) ---
+@final
 class ModeSet:
     @property
     def lam(self) -> npt.NDArray[np.float64]: ...
@@ -139,8 +236,9 @@ class ModeSet:
     def shape(self, x: npt.NDArray[np.float64], derivative: int = 0) -> npt.NDArray[np.float64]: ...
     def __len__(self) -> int: ...
 
+@final
 class RitzModel:
-    def __init__(self, structure: VehicleStructure, n_modes: int) -> None: ...
+    def __new__(cls, structure: VehicleStructure, n_modes: int) -> RitzModel: ...
     @property
     def n(self) -> int: ...
     @property
@@ -174,6 +272,7 @@ class RitzModel:
     ) -> CriticalThrust: ...
     def elastic_model(self, p0: float, damping: list[float], x_imu: float, x_force: float) -> ModalModel: ...
 
+@final
 class CriticalThrust:
     """The fields of ``flexlv.CriticalThrust`` (a test checks that the two lists agree)."""
 
@@ -198,6 +297,7 @@ class CriticalThrust:
     @property
     def p0_bar_max(self) -> float: ...
 
+@final
 class CriticalForceBatch:
     @property
     def p0(self) -> npt.NDArray[np.float64]: ...
@@ -283,6 +383,7 @@ def integrate_modal(
 ) -> ModalTrajectory:
     """The trajectory; rows 0..=steps of the (m + 1, n) arrays are filled."""
 
+@final
 class ModalTrajectory:
     @property
     def q(self) -> NDArray[np.float64]: ...  # (m + 1, n)
@@ -293,9 +394,10 @@ class ModalTrajectory:
     @property
     def diverged_at(self) -> float | None: ...  # non-dimensional time, None if bounded
 
+@final
 class ModalStepper:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         method: str,
         k: NDArray[np.float64],
         b: NDArray[np.float64],
@@ -303,7 +405,7 @@ class ModalStepper:
         c: NDArray[np.float64] | None = None,
         c_diag: NDArray[np.float64] | None = None,
         divergence_bound: float = 1e100,
-    ) -> None: ...
+    ) -> ModalStepper: ...
     def set_state(self, t: float, q: list[float], qdot: list[float], force: float = 0.0) -> None: ...
     def step(self, f_start: float, f_end: float, f_mid: float | None = None) -> None: ...
     @property
@@ -351,13 +453,14 @@ class _PointMassLike(Protocol):
 VEHICLE_MIN_PIECE: float
 MAX_MODAL_FREQUENCY: float
 
+@final
 class VehicleStructure:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         segments: Sequence[_SegmentLike],
         joints: Sequence[_JointLike],
         point_masses: Sequence[_PointMassLike],
-    ) -> None: ...
+    ) -> VehicleStructure: ...
     @staticmethod
     def jointed_beam(l1: float, kr: float, ks: float) -> VehicleStructure: ...
     @property
@@ -385,6 +488,7 @@ class VehicleStructure:
     @staticmethod
     def default_p0_max() -> float: ...
 
+@final
 class ModalModel:
     @property
     def k(self) -> NDArray[np.float64]: ...
@@ -417,11 +521,12 @@ _ElasticArgs = tuple[
     NDArray[np.float64],
 ]
 
+@final
 class LoopConfig:
     """The loop configuration (SI), validated by the core on construction."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         *,
         fs: float,
         a: list[float],
@@ -449,7 +554,7 @@ class LoopConfig:
         estimator_highpass_hz: float | None = ...,
         observer_hz: float = ...,
         hold_level: float = ...,
-    ) -> None: ...
+    ) -> LoopConfig: ...
     @property
     def fs(self) -> float: ...
     @property
@@ -503,6 +608,7 @@ class LoopConfig:
     @property
     def hold_level(self) -> float: ...
 
+@final
 class LoopDefaults:
     fs: float
     bandwidth: float
@@ -535,6 +641,7 @@ class LoopDefaults:
 
 def loop_defaults() -> LoopDefaults: ...
 
+@final
 class VehicleLoopDefaults:
     fs: float
     bandwidth: float
@@ -545,11 +652,12 @@ class VehicleLoopDefaults:
 def loop_vehicle_defaults(first_mode_hz: float) -> VehicleLoopDefaults: ...
 def loop_default_forgetting(band_low_hz: float, fs_hz: float) -> float: ...
 
+@final
 class Airframe:
     """A continuous single-input airframe: ``ẋ = A x + B δ``, sensed attitude and rate rows."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         a: NDArray[np.float64],
         b: list[float],
         c_attitude: list[float],
@@ -559,7 +667,7 @@ class Airframe:
         c_slope: list[float] | None = None,
         c_deflection: list[float] | None = None,
         modes: list[tuple[float, float]] | None = None,
-    ) -> None: ...
+    ) -> Airframe: ...
     @staticmethod
     def paper(
         a: list[float], b: list[float], force_per_rad: float, elastic: _ElasticArgs | None = None
@@ -585,16 +693,17 @@ class Airframe:
     @property
     def layout(self) -> str: ...
 
+@final
 class MarginCriteria:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         *,
         rigid_gain_db: float = ...,
         rigid_phase_deg: float = ...,
         bending_gain_db: float = ...,
         bending_phase_deg: float = ...,
         rigid_band_fraction: float = ...,
-    ) -> None: ...
+    ) -> MarginCriteria: ...
     @property
     def rigid_gain_db(self) -> float: ...
     @property
@@ -606,6 +715,7 @@ class MarginCriteria:
     @property
     def rigid_band_fraction(self) -> float: ...
 
+@final
 class LoopRun:
     @property
     def time(self) -> NDArray[np.float64]: ...
@@ -630,6 +740,7 @@ class LoopRun:
     @property
     def diverged_at(self) -> float | None: ...
 
+@final
 class LoopEigen:
     @property
     def z(self) -> NDArray[np.complex128]: ...
@@ -640,6 +751,7 @@ class LoopEigen:
     @property
     def matrix(self) -> NDArray[np.float64]: ...
 
+@final
 class OpenLoop:
     @property
     def a(self) -> NDArray[np.float64]: ...
@@ -654,6 +766,7 @@ class OpenLoop:
     @property
     def plant_states(self) -> int: ...
 
+@final
 class MarginTable:
     @property
     def stable(self) -> NDArray[np.bool_]: ...
@@ -836,6 +949,7 @@ def check_aero(aero_: _AeroLike) -> None: ...
 def check_sensor(sensor_: _SensorLike) -> None: ...
 def check_actuator(actuator_: _ActuatorLike) -> None: ...
 
+@final
 class FlightPlant:
     @property
     def a(self) -> NDArray[np.float64]: ...
@@ -888,11 +1002,12 @@ FLOQUET_MAX_STEPS: int
 FLOQUET_MAX_FREQUENCY: float
 STABLE_LN_RHO: float
 
+@final
 class ThrustModel:
     """A Ritz model given by its matrices (non-dimensional), under direction control if given."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         mass: NDArray[np.float64],
         k0: NDArray[np.float64],
         g: NDArray[np.float64],
@@ -901,7 +1016,7 @@ class ThrustModel:
         damping_matrix: NDArray[np.float64] | None = None,
         discrete_damping: bool = False,
         control: tuple[float, list[float], list[float]] | None = None,
-    ) -> None: ...
+    ) -> ThrustModel: ...
     @property
     def n(self) -> int: ...
     @property
@@ -940,14 +1055,14 @@ class ThrustModel:
     def static_eigenvalues(self, thrust: float) -> NDArray[np.complex128]: ...
     def static_mu(self, thrust: float) -> NDArray[np.complex128]: ...
     def floquet(
-        self, thrust: float, amplitude: float, frequency: float, tol: float = 1e-10
+        self, thrust: float, amplitude: float, frequency: float, tol: float = ...
     ) -> tuple[NDArray[np.complex128], float, int, float]: ...
     def floquet_many(
         self,
         thrust: float,
         amplitudes: NDArray[np.float64],
         frequencies: NDArray[np.float64],
-        tol: float = 1e-10,
+        tol: float = ...,
     ) -> tuple[
         NDArray[np.complex128],
         NDArray[np.float64],
