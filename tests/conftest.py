@@ -28,22 +28,35 @@ settings.load_profile("ci" if os.environ.get("CI") else os.environ.get("HYPOTHES
 
 
 def pytest_terminal_summary(terminalreporter):
-    """The fault campaign's counts per entry point (see tests/fault_campaign.py)."""
+    """The fault campaign's counts per entry point and class (see tests/fault_campaign.py),
+    printed and written to build/fault_campaign.md."""
     try:
-        from fault_campaign import FAILURES, write_counts
+        from fault_campaign import CLASSES, FAILURES, classified, markdown, write_counts
     except ImportError:
         return
     table = write_counts()
     if not table:
         return
-    terminalreporter.section("fault campaign: calls per entry point")
-    total = 0
-    for entry, outcomes in table.items():
-        n = sum(outcomes.values())
-        total += n
-        parts = ", ".join(f"{k} {v}" for k, v in sorted(outcomes.items()))
-        terminalreporter.write_line(f"{entry:40s} {n:6d}  ({parts})")
-    terminalreporter.write_line(f"{'total':40s} {total:6d}")
+    terminalreporter.section("fault campaign: calls per entry point and class")
+    terminalreporter.write_line(
+        f"{'entry point':40s} {'calls':>6s}  " + "  ".join(f"{c:>13s}" for c in CLASSES)
+    )
+    total = dict.fromkeys(CLASSES, 0)
+    for entry, row in classified(table).items():
+        for c in CLASSES:
+            total[c] += row[c]
+        cells = "  ".join(f"{row[c]:13d}" for c in CLASSES)
+        terminalreporter.write_line(f"{entry:40s} {sum(row.values()):6d}  {cells}")
+    cells = "  ".join(f"{total[c]:13d}" for c in CLASSES)
+    terminalreporter.write_line(f"{'total':40s} {sum(total.values()):6d}  {cells}")
+    out = os.path.join(os.path.dirname(_HERE), "build", "fault_campaign.md")
+    try:
+        os.makedirs(os.path.dirname(out), exist_ok=True)
+        with open(out, "w", encoding="utf-8") as fh:
+            fh.write("# Fault campaign: calls per entry point and class\n\n" + markdown(table))
+        terminalreporter.write_line(f"written to {out}")
+    except OSError as exc:  # a read-only checkout: the table is printed above
+        terminalreporter.write_line(f"fault campaign table not written: {exc}")
     if FAILURES:  # only with FLEXLV_FAULT_KEEP_GOING=1 (otherwise a failure fails its test)
         terminalreporter.section(f"fault campaign: {len(FAILURES)} unacceptable outcomes")
         for line in FAILURES:

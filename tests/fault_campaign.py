@@ -9,9 +9,10 @@ while the other parameters keep valid values. The only acceptable outcomes are
 * a ``ValueError`` or ``TypeError`` whose message names the parameter that was given the bad
   value (``ConvergenceError``, ``OverflowError``, ``AttributeError``, a NaN result, … all fail).
 
-Every call is counted per entry point and per outcome ("failure" for an unacceptable one); ``pytest`` prints the table at the end of
-the run (see ``tests/conftest.py``), and ``FLEXLV_FAULT_COUNTS=path.json`` also writes it to a
-file. Typical use::
+Every call is counted per entry point and per class (:data:`CLASSES`: result, clear error,
+unclear error, silent wrong, hang); ``pytest`` prints the table at the end of the run and writes
+it to ``build/fault_campaign.md`` (see ``tests/conftest.py``), and
+``FLEXLV_FAULT_COUNTS=path.json`` also writes the raw counts to a file. Typical use::
 
     from fault_campaign import bad_values, call
 
@@ -49,8 +50,12 @@ __all__ = [
     "bad_arrays",
     "bad_counts",
     "bad_values",
+    "CLASSES",
+    "Hang",
     "call",
+    "classified",
     "hostile_files",
+    "markdown",
     "no_hang",
     "write_counts",
 ]
@@ -205,6 +210,7 @@ def call(
     enough for nested names only when the full name is not used by the API). Any other
     exception propagates and fails the test.
     """
+    kind = "unclear error"  # the class of an unacceptable outcome (see CLASSES)
     try:
         try:
             result = fn(value) if valid_kwargs is None else fn(**{**valid_kwargs, name: value})
@@ -216,18 +222,25 @@ def call(
                 ) from exc
             outcome = type(exc).__name__
         else:
+            kind = "silent wrong"
             check(result)
             outcome = "result"
     except Exception as exc:
-        # an unacceptable outcome: counted, and a failure of the test (FLEXLV_FAULT_KEEP_GOING=1
-        # counts it and goes on, to survey a stage before its fixes)
-        COUNTS[entry]["failure"] += 1
+        # an unacceptable outcome: counted by its class, and a failure of the test
+        # (FLEXLV_FAULT_KEEP_GOING=1 counts it and goes on, to survey a stage before its fixes)
+        if isinstance(exc, Hang):
+            kind = "hang"
+        COUNTS[entry][kind] += 1
         if os.environ.get("FLEXLV_FAULT_KEEP_GOING"):
-            FAILURES.append(f"{entry}: {name}={value!r}: {type(exc).__name__}: {exc}"[:300])
-            return "failure"
+            FAILURES.append(f"{entry}: {name}={value!r}: {kind}: {type(exc).__name__}: {exc}"[:300])
+            return kind
         raise
     COUNTS[entry][outcome] += 1
     return outcome
+
+
+class Hang(AssertionError):
+    """A call still running after its time (:func:`no_hang`): the class "hang"."""
 
 
 #: How long a call on a hostile file may block before the campaign calls it a hang (s). Not a
@@ -251,9 +264,7 @@ def no_hang(fn: Callable[..., Any], *args: Any, timeout: float = HANG_SECONDS, *
     t.start()
     t.join(timeout)
     if t.is_alive():
-        raise AssertionError(
-            f"{getattr(fn, '__name__', fn)}{args!r} still running after {timeout:g} s: a hang"
-        )
+        raise Hang(f"{getattr(fn, '__name__', fn)}{args!r} still running after {timeout:g} s: a hang")
     if "error" in out:
         raise out["error"]
     return out.get("result")
@@ -322,3 +333,38 @@ def write_counts(path: str | os.PathLike[str] | None = None) -> dict[str, dict[s
         with open(path, "w", encoding="utf-8") as fh:
             json.dump(table, fh, indent=1, sort_keys=True)
     return table
+
+
+#: The classes of the table: an acceptable result, a clear error (ValueError/TypeError naming
+#: the parameter), and the unacceptable ones — an unclear error (another exception, or one not
+#: naming the parameter), a silent wrong answer (a result failing its check: NaN, out of range)
+#: and a hang (:func:`no_hang`).
+CLASSES = ("result", "clear error", "unclear error", "silent wrong", "hang")
+
+
+def classified(table: dict[str, dict[str, int]] | None = None) -> dict[str, dict[str, int]]:
+    """The counts per entry point and class (:data:`CLASSES`)."""
+    table = write_counts() if table is None else table
+    out = {}
+    for entry, outcomes in table.items():
+        row = dict.fromkeys(CLASSES, 0)
+        for outcome, n in outcomes.items():
+            row["clear error" if outcome in ("ValueError", "TypeError") else outcome] += n
+        out[entry] = row
+    return out
+
+
+def markdown(table: dict[str, dict[str, int]] | None = None) -> str:
+    """The table by class as Markdown, a total row last."""
+    rows = classified(table)
+    head = "| entry point | calls | " + " | ".join(CLASSES) + " |"
+    lines = [head, "|" + "---|" * (len(CLASSES) + 2)]
+    total = dict.fromkeys(CLASSES, 0)
+    for entry, row in rows.items():
+        lines.append(f"| {entry} | {sum(row.values())} | " + " | ".join(str(row[c]) for c in CLASSES) + " |")
+        for c in CLASSES:
+            total[c] += row[c]
+    lines.append(
+        f"| **total** | {sum(total.values())} | " + " | ".join(str(total[c]) for c in CLASSES) + " |"
+    )
+    return "\n".join(lines) + "\n"

@@ -2,12 +2,13 @@
 wrong type and a message that does not name the parameter are all caught."""
 
 import math
+import time
 
 import numpy as np
 import pytest
 from hypothesis import given
 
-from fault_campaign import COUNTS, assert_finite, bad_values, call
+from fault_campaign import COUNTS, Hang, assert_finite, bad_values, call, classified, markdown, no_hang
 
 
 def _checked(x):
@@ -30,10 +31,32 @@ def _not_in_the_table():
     COUNTS.pop("harness-bad", None)
 
 
-def test_a_failure_is_counted_as_failure():
+def test_a_failure_is_counted_by_its_class():
     with pytest.raises(AssertionError):
         call("harness-bad", lambda x: x * np.nan, "x", {}, 1.0)
-    assert COUNTS["harness-bad"]["failure"] == 1
+    assert COUNTS["harness-bad"]["silent wrong"] == 1
+
+    def unclear(x):
+        raise ValueError("could not convert string to float")
+
+    with pytest.raises(AssertionError):
+        call("harness-bad", unclear, "x", {}, "abc")
+    with pytest.raises(OverflowError):
+        call("harness-bad", lambda x: math.exp(x), "x", {}, 1e308)
+    assert COUNTS["harness-bad"]["unclear error"] == 2
+
+    def hangs(x):
+        return no_hang(time.sleep, 10.0, timeout=0.05)
+
+    with pytest.raises(Hang):
+        call("harness-bad", hangs, "x", {}, 1.0)
+    assert COUNTS["harness-bad"]["hang"] == 1
+    row = classified({"e": dict(COUNTS["harness-bad"]), "f": {"result": 2, "ValueError": 1, "TypeError": 1}})
+    assert row["e"] == {"result": 0, "clear error": 0, "unclear error": 2, "silent wrong": 1, "hang": 1}
+    assert row["f"] == {"result": 2, "clear error": 2, "unclear error": 0, "silent wrong": 0, "hang": 0}
+    assert "| **total** | 8 | 2 | 2 | 2 | 1 | 1 |" in markdown(
+        {"e": dict(COUNTS["harness-bad"]), "f": row["f"]}
+    )
 
 
 def test_a_nan_result_fails():
