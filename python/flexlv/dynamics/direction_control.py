@@ -31,7 +31,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from flexlv import _core
-from flexlv._validate import as_finite_array, as_finite_float, as_int, as_real
+from flexlv._validate import as_finite_float, as_int, as_real, real_array
 
 if TYPE_CHECKING:
     from flexlv.dynamics.vehicle import Vehicle
@@ -148,7 +148,7 @@ def _search(vehicle: Vehicle, n: int, n_monitor, damping, p0_max) -> tuple:
     if p0_max is None:
         pm = _core.DEFAULT_P0_MAX
     else:
-        pm = vehicle.p0_nondimensional(as_finite_float("p0_max", p0_max, 0.0, open_lo=True))
+        pm = vehicle.p0_nondimensional(as_finite_float("p0_max", p0_max, 0.0, open_lo=True), "p0_max")
     return nm, _zeta(vehicle, damping, n), pm
 
 
@@ -292,12 +292,10 @@ def direction_control_map(
     """
     vehicle = _vehicle(vehicle)
     g = _core.MAX_GAIN
-    gs = as_finite_array(
-        "gains", np.atleast_1d(gains), ndim=1, lo=-g, hi=g, allowed=f"-{g:g} <= gain <= {g:g}"
-    )
+    gs = real_array("gains", gains, ndim=1, lo=-g, hi=g, allowed=f"-{g:g} <= gain <= {g:g}", scalar=True)
     L = vehicle.length
-    xs = as_finite_array(
-        "sensor_x", np.atleast_1d(sensor_x), ndim=1, lo=0.0, hi=L, allowed=f"0 <= sensor_x <= L = {L:g} m"
+    xs = real_array(
+        "sensor_x", sensor_x, ndim=1, lo=0.0, hi=L, allowed=f"0 <= sensor_x <= L = {L:g} m", scalar=True
     )
     if gs.size == 0 or xs.size == 0:
         raise ValueError("gains and sensor_x must not be empty")

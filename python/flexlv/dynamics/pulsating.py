@@ -33,7 +33,7 @@ import numpy as np
 import flexlv
 from flexlv import _core
 from flexlv._progress import check_progress
-from flexlv._validate import as_finite_array, as_finite_float, as_int
+from flexlv._validate import as_finite_array, as_finite_float, as_int, real_array
 from flexlv._work import GridWork, check_checkpoint, check_executor, run_grid
 from flexlv.dynamics.direction_control import (
     DirectionControl,
@@ -74,7 +74,11 @@ def _pulsation(vehicle, thrust, amplitude, frequency) -> tuple[float, float, flo
     t1 = real_in("amplitude", amplitude, -lim, lim, f"|amplitude| <= {lim:.4g} N (1e7 EI_ref/L^2)")
     fmax = _core.FLOQUET_MAX_FREQUENCY / vehicle.time_scale
     f = real_in("frequency", frequency, 0.0, fmax, f"0 < frequency <= {fmax:g} Hz", open_lo=True)
-    return vehicle.p0_nondimensional(t0), vehicle.p0_nondimensional(t1), f * vehicle.time_scale
+    return (
+        vehicle.p0_nondimensional(t0, "thrust"),
+        vehicle.p0_nondimensional(t1, "amplitude"),
+        f * vehicle.time_scale,
+    )
 
 
 @dataclass(frozen=True)
@@ -264,8 +268,8 @@ def principal_region_boundaries(
     ``(n_modes, len(amplitudes), 2)``; NaN where damping closes the region (or the static system
     at ``thrust`` is unstable)."""
     vehicle = _vehicle(vehicle)
-    t0 = vehicle.p0_nondimensional(real_in("thrust", thrust))
-    a = as_finite_array("amplitudes", np.atleast_1d(amplitudes), ndim=1)
+    t0 = vehicle.p0_nondimensional(real_in("thrust", thrust), "thrust")
+    a = real_array("amplitudes", amplitudes, ndim=1, scalar=True)
     model = thrust_model(vehicle, n_modes, damping, control)
     return _bolotin(model, t0, a / vehicle.force_scale) / vehicle.time_scale
 
@@ -462,11 +466,11 @@ def pulsating_stability_chart(
         With the resonance of each unstable point and Bolotin's boundaries.
     """
     vehicle = _vehicle(vehicle)
-    t0 = vehicle.p0_nondimensional(real_in("thrust", thrust))
-    amps = as_finite_array("amplitudes", np.atleast_1d(amplitudes), ndim=1)
+    t0 = vehicle.p0_nondimensional(real_in("thrust", thrust), "thrust")
+    amps = real_array("amplitudes", amplitudes, ndim=1, scalar=True)
     fmax = _core.FLOQUET_MAX_FREQUENCY / vehicle.time_scale
-    freqs = as_finite_array(
-        "frequencies", np.atleast_1d(frequencies), ndim=1, lo=0.0, hi=fmax, allowed=f"0 < f <= {fmax:g} Hz"
+    freqs = real_array(
+        "frequencies", frequencies, ndim=1, lo=0.0, hi=fmax, allowed=f"0 < f <= {fmax:g} Hz", scalar=True
     )
     if amps.size == 0 or freqs.size == 0 or np.any(freqs == 0):
         raise ValueError("amplitudes and frequencies must not be empty, and every frequency > 0")

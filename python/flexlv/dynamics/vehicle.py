@@ -406,13 +406,12 @@ class Vehicle:
         lim = _core.P0_LIMIT
         return real("p0_bar", p0_bar, -lim, lim) * self.force_scale
 
-    def p0_nondimensional(self, p0: float) -> float:
-        """``P0 L^2 / EI_ref`` for a thrust ``p0`` in N (``|p0| <= thrust_limit``)."""
+    def p0_nondimensional(self, p0: float, name: str = "p0") -> float:
+        """``P0 L^2 / EI_ref`` for a thrust ``p0`` in N (``|p0| <= thrust_limit``); an error
+        names the caller's parameter ``name``."""
         lim = self.thrust_limit
-        return (
-            real("p0", p0, -lim, lim, allowed=f"|p0| <= {quote(lim)} N ({quote(_core.P0_LIMIT)} EI_ref/L^2)")
-            / self.force_scale
-        )
+        allowed = f"|{name}| <= {quote(lim)} N ({quote(_core.P0_LIMIT)} EI_ref/L^2)"
+        return real(name, p0, -lim, lim, allowed=allowed) / self.force_scale
 
     def _position(self, name: str, x) -> float:
         return real(name, x, 0.0, self.length, allowed=f"0 <= {name} <= L = {quote(self.length)} m")
@@ -503,8 +502,11 @@ class Vehicle:
         if control is not None:
             from flexlv.dynamics.direction_control import critical_thrust_controlled
 
-            if rel_tol != DEFAULT_REL_TOL:
-                raise ValueError("rel_tol: the direction-controlled search uses the core's default tolerance")
+            if real("rel_tol", rel_tol, finite=False) != DEFAULT_REL_TOL:
+                raise ValueError(
+                    f"rel_tol = {quote(rel_tol)} is out of range; allowed: the core's default "
+                    f"{quote(DEFAULT_REL_TOL)} (the direction-controlled search uses it)"
+                )
             kw = {} if n_monitor is None else {"n_monitor": n_monitor}
             return critical_thrust_controlled(
                 self, control, n_modes=n_modes, damping=damping, p0_max=p0_max, **kw
