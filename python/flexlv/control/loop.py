@@ -561,6 +561,11 @@ class PitchLoop:
         dominant bending frequency; the fixed notch sits at the centre). ``elastic=False``: the
         rigid loop.
         """
+        return self._at(thrust, notch, notch_frequency, notch_start, elastic, "notch_start")
+
+    def _at(self, thrust, notch, notch_frequency, notch_start, elastic, start_name: str) -> OperatingPoint:
+        """:meth:`at`, an error in the notch's start naming ``start_name`` (the caller's own
+        parameter: ``notch_start``, or ``notch_f0`` for :meth:`simulate`)."""
         p0 = self._p0(thrust, "thrust")
         notch = notch_kind(notch)
         elastic = flag("elastic", elastic)
@@ -574,7 +579,7 @@ class PitchLoop:
             )
         if notch_start is not None:
             notch_start = real(
-                "notch_f0", notch_start, lo=0.0, open_lo=True, allowed="0 < notch_f0 < fs/2 Hz"
+                start_name, notch_start, lo=0.0, open_lo=True, allowed=f"0 < {start_name} < fs/2 Hz"
             )
         key = ("point", p0, notch, notch_frequency, notch_start, elastic)
         if key in self._cache:
@@ -599,7 +604,7 @@ class PitchLoop:
             else:
                 factor = self.filters.notch.start_factor if notch == "adaptive" else 1.0
                 start = min(target * factor, 0.45 * self.fs)  # type: ignore[operator]
-        cfg = self._config(notch, start, "notch_f0")
+        cfg = self._config(notch, start, "notch_f0" if notch_start is None else start_name)
         if centre is not None:
             self._config(notch, centre, "notch_frequency")  # the centre's range, under its name
         point = OperatingPoint(
@@ -749,13 +754,7 @@ class PitchLoop:
         elastic = flag("elastic", elastic)
         if notch_f0 is not None:
             notch_f0 = real("notch_f0", notch_f0, allowed="0 < notch_f0 < fs/2 Hz")
-        point = self.at(
-            p0,
-            notch,
-            notch_frequency=notch_f0 if notch == "fixed" else None,
-            notch_start=notch_f0,
-            elastic=elastic,
-        )
+        point = self._at(p0, notch, notch_f0 if notch == "fixed" else None, notch_f0, elastic, "notch_f0")
         ref = self._reference(reference, n)
         init = None
         if initial is not None:

@@ -269,7 +269,7 @@ class Rolloff:
             self,
             "frequency",
             real(
-                "rolloff_hz",
+                "rolloff_hz (Rolloff.frequency)",
                 self.frequency,
                 lo=0.0,
                 open_lo=True,
