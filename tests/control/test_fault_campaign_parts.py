@@ -11,7 +11,6 @@ from hypothesis import HealthCheck, given, settings
 
 import flexlv
 from fault_campaign import bad_counts, bad_values, call
-from test_fault_campaign_loop import _margins_sane
 from flexlv.control import (
     FROM_VEHICLE,
     Actuator,
@@ -25,6 +24,7 @@ from flexlv.control import (
     SecondOrderActuator,
     TailForce,
 )
+from test_fault_campaign_loop import _margins_sane
 
 FAST = settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 LOOP = flexlv.PitchLoop()
