@@ -144,3 +144,18 @@ def test_ctrl_c_stops_the_dispersions_and_keeps_what_finished(tmp_path):
     _assert_prompt(latency, chunk)
     kept = _kept(ckpt)
     assert done <= final <= kept < total
+
+
+def test_ctrl_c_stops_the_pulsating_chart_and_keeps_what_finished(tmp_path):
+    ckpt = tmp_path / "chart.ckpt"
+    body = f"""
+    v = flexlv.Vehicle.paper_example()
+    t0 = 0.3 * v.critical_thrust().thrust
+    flexlv.pulsating_stability_chart(v, t0, np.linspace(0.0, 0.5 * t0, 40), np.linspace(20.0, 400.0, 60),
+                                     n_modes=16, progress=progress, checkpoint={str(ckpt)!r},
+                                     chunk_size=100000)
+    """
+    done, final, total, latency, chunk = _run_and_interrupt(tmp_path, body)
+    _assert_prompt(latency, chunk)
+    kept = _kept(ckpt)
+    assert done <= final <= kept < total

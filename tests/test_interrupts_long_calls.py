@@ -117,7 +117,7 @@ def _configurations(n: int):
 def test_ctrl_c_stops_critical_force_points_and_keeps_the_finished_configurations():
     n = 20000  # N = 16: about a minute on two cores
     body = f"""
-    from test_interrupts import _configurations
+    from test_interrupts_long_calls import _configurations
     l1, kr, ks = _configurations({n})
     calling()
     flexlv.critical_force_points(l1, kr, ks, n_modes=16)
@@ -145,7 +145,7 @@ def report(m):
 
 def test_ctrl_c_stops_direction_control_map_and_keeps_the_finished_points():
     body = """
-    from test_interrupts import _vehicle
+    from test_interrupts_long_calls import _vehicle
     calling()
     flexlv.direction_control_map(_vehicle(), np.linspace(-0.5, 0.5, 100), np.linspace(0.0, 10.0, 100), n_modes=40)
     """
@@ -170,7 +170,7 @@ def _vehicle():
 def test_ctrl_c_stops_a_floquet_analysis_inside_its_step_doubling():
     # 40 modes at a tolerance it cannot meet: the monodromy runs to 16384 steps (minutes)
     body = """
-    from test_interrupts import _vehicle
+    from test_interrupts_long_calls import _vehicle
     calling()
     flexlv.floquet(_vehicle(), 2.7e9, 1.1e9, 0.3, n_modes=40, tol=1e-13)
     """
@@ -235,3 +235,15 @@ def test_ctrl_c_stops_the_map_command_with_a_message_and_keeps_its_checkpoint(tm
     assert "Traceback" not in err and "interrupted (Ctrl-C)" in err, err
     assert exited < LATENCY + 3.0, f"exit {exited:.2f} s after SIGINT"
     assert ckpt.stat().st_size > size  # what finished is kept
+
+
+def test_ctrl_c_stops_the_ascent_margins():
+    # frozen-time margins over a dense ascent: one loop and one margins call per point
+    body = """
+    from flexlv.control import ascent_margins, example_ascent
+    v = flexlv.Vehicle.paper_example()
+    pts = example_ascent(v, n_points=1000) * 5
+    calling()
+    ascent_margins(pts, vehicle=v)
+    """
+    _interrupt(body)
