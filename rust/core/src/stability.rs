@@ -947,6 +947,25 @@ mod tests {
     }
 
     #[test]
+    fn a_cancelled_batch_keeps_what_finished_and_marks_the_rest() {
+        let configs: Vec<Configuration> = (0..6)
+            .map(|i| Configuration {
+                l1: 0.2 + 0.1 * i as f64,
+                kr: 3000.0,
+                ks: 3000.0,
+            })
+            .collect();
+        let o = CriticalOptions::default();
+        let cancel = crate::parallel::Cancel::new();
+        let all = critical_force_many(&configs, 8, &o, &cancel);
+        assert!(all.iter().all(Result::is_ok));
+        assert_eq!(all[0].as_ref().unwrap(), &crit(0.2, 3000.0, 3000.0, 8));
+        cancel.cancel();
+        let none = critical_force_many(&configs, 8, &o, &cancel);
+        assert!(none.iter().all(|r| *r == Err(CoreError::Interrupted)));
+    }
+
+    #[test]
     fn stable_up_to_p0_max_is_the_outcome_none() {
         let b = Vehicle::jointed_beam(0.2, 3000.0, 3000.0).unwrap();
         let m = VehicleRitz::new(&b, 8).unwrap();

@@ -456,6 +456,22 @@ mod tests {
     }
 
     #[test]
+    fn a_cancelled_monodromy_stops_at_its_next_step() {
+        let s = PulsatingSystem::new(&beam(4), None).unwrap();
+        let o = FloquetOptions::default();
+        let cancel = Cancel::new();
+        let free = s.floquet_until(30.0, 25.0, 2.3, &o, &cancel).unwrap();
+        assert_eq!(free.ln_rho, s.floquet(30.0, 25.0, 2.3, &o).unwrap().ln_rho);
+        cancel.cancel();
+        let stopped = s.floquet_until(30.0, 25.0, 2.3, &o, &cancel);
+        assert_eq!(stopped.unwrap_err(), CoreError::Interrupted);
+        let many = s
+            .floquet_many(30.0, &[25.0, 10.0], &[2.3, 1.0], &o, &cancel)
+            .unwrap();
+        assert!(many.iter().all(|r| *r == Err(CoreError::Interrupted)));
+    }
+
+    #[test]
     fn error_estimate_is_honest() {
         // the extrapolated monodromy at the default tolerance against a much tighter one
         let r = beam(6);
