@@ -3,7 +3,8 @@
 The chunked work (maps, dispersions, the pulsating chart) is tested in
 ``tests/maps/test_interrupts.py``; here are the calls that are one core call however long: a
 batch of jointed beams, a direction-control map, a margins sweep, a long closed-loop run, a
-Floquet analysis that runs to its step limit, and the ``flexlv map`` command.
+Floquet analysis that runs to its step limit, a convergence study over many mode counts, the
+ascent margins (a Python loop over core calls), and the ``flexlv map`` command.
 
 Each test runs the call in a child process that prints its CPU time just before the call. The
 parent sends SIGINT once the child has used a further 0.3 s of CPU (so the call is provably
@@ -245,5 +246,15 @@ def test_ctrl_c_stops_the_ascent_margins():
     pts = example_ascent(v, n_points=1000) * 5
     calling()
     ascent_margins(pts, vehicle=v)
+    """
+    _interrupt(body)
+
+
+def test_ctrl_c_stops_a_convergence_study_between_its_mode_counts():
+    # 8 ... 100 modes, one critical-thrust search each (the largest take seconds each)
+    body = """
+    from test_interrupts_long_calls import _vehicle
+    calling()
+    _vehicle().convergence(n_modes=list(range(8, 101, 2)))
     """
     _interrupt(body)

@@ -419,11 +419,13 @@ fn convergence(
     damping: Option<f64>,
     p0_max: f64,
     rel_tol: f64,
-) -> PyCoreResult<Vec<PyCriticalThrust>> {
+) -> PyResult<Vec<PyCriticalThrust>> {
     let o = options(n_monitor, damping.map(|z| vec![z]), p0_max, rel_tol);
     let v = structure.inner.clone();
-    let cs = py.detach(|| stability::convergence(&v, &ns, &o))?;
-    in_si(py, &v, cs)
+    let cs = super::interruptible_all(py, |cancel| {
+        stability::convergence_until(&v, &ns, &o, cancel)
+    })?;
+    Ok(in_si(py, &v, cs)?)
 }
 
 /// Converged P0cr: N = 8, 12, … until successive values agree to `rtol`.
@@ -439,11 +441,13 @@ fn converged_critical_force(
     n_max: usize,
     p0_max: f64,
     rel_tol: f64,
-) -> PyCoreResult<Vec<PyCriticalThrust>> {
+) -> PyResult<Vec<PyCriticalThrust>> {
     let o = options(n_monitor, damping.map(|z| vec![z]), p0_max, rel_tol);
     let v = structure.inner.clone();
-    let cs = py.detach(|| stability::converged_critical_force(&v, &o, rtol, n_max))?;
-    in_si(py, &v, cs)
+    let cs = super::interruptible_all(py, |cancel| {
+        stability::converged_critical_force_until(&v, &o, rtol, n_max, cancel)
+    })?;
+    Ok(in_si(py, &v, cs)?)
 }
 
 /// P0cr of many jointed beams in parallel (rayon, GIL released; safe in forked children).

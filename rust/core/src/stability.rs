@@ -790,6 +790,17 @@ pub fn convergence(
     ns: &[usize],
     opts: &CriticalOptions,
 ) -> CoreResult<Vec<Critical>> {
+    convergence_until(vehicle, ns, opts, crate::parallel::Cancel::never())
+}
+
+/// [`convergence`] that stops when `cancel` is set: it looks at the flag before each mode
+/// count, and is then [`CoreError::Interrupted`].
+pub fn convergence_until(
+    vehicle: &Vehicle,
+    ns: &[usize],
+    opts: &CriticalOptions,
+    cancel: &crate::parallel::Cancel,
+) -> CoreResult<Vec<Critical>> {
     if ns.is_empty() || ns.len() > MAX_MODES {
         return Err(CoreError::InvalidInput {
             name: "n_modes",
@@ -798,6 +809,7 @@ pub fn convergence(
     }
     ns.iter()
         .map(|&n| {
+            cancel.check()?;
             let model = VehicleRitz::new(vehicle, n)?;
             let mut o = opts.clone();
             if let Some(z) = &opts.damping {
@@ -819,6 +831,17 @@ pub fn converged_critical_force(
     rtol: f64,
     n_max: usize,
 ) -> CoreResult<Vec<Critical>> {
+    converged_critical_force_until(vehicle, opts, rtol, n_max, crate::parallel::Cancel::never())
+}
+
+/// [`converged_critical_force`] that stops when `cancel` is set ([`convergence_until`]).
+pub fn converged_critical_force_until(
+    vehicle: &Vehicle,
+    opts: &CriticalOptions,
+    rtol: f64,
+    n_max: usize,
+    cancel: &crate::parallel::Cancel,
+) -> CoreResult<Vec<Critical>> {
     crate::error::check_closed(
         "rtol",
         rtol,
@@ -830,7 +853,7 @@ pub fn converged_critical_force(
     let mut out: Vec<Critical> = Vec::new();
     let mut n = 8usize.max(opts.n_monitor + 1).min(n_max);
     loop {
-        let c = convergence(vehicle, &[n], opts)?.remove(0);
+        let c = convergence_until(vehicle, &[n], opts, cancel)?.remove(0);
         let done = out.last().is_some_and(|p| {
             p.kind == c.kind && (c.kind == Kind::None || (p.p0 - c.p0).abs() <= rtol * c.p0)
         });
