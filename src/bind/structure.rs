@@ -439,11 +439,13 @@ fn convergence(
     damping: Option<f64>,
     p0_max: f64,
     rel_tol: f64,
-) -> PyCoreResult<Vec<PyCriticalThrust>> {
+) -> PyResult<Vec<PyCriticalThrust>> {
     let o = options(n_monitor, damping.map(|z| vec![z]), p0_max, rel_tol);
     let v = structure.inner.clone();
-    let cs = py.detach(|| stability::convergence(&v, &ns, &o))?;
-    in_si(py, &v, cs)
+    let cs = super::interruptible_all(py, |cancel| {
+        stability::convergence_until(&v, &ns, &o, cancel)
+    })?;
+    Ok(in_si(py, &v, cs)?)
 }
 
 /// Converged P0cr: N = 8, 12, … until successive values agree to `rtol`.
@@ -459,17 +461,21 @@ fn converged_critical_force(
     n_max: usize,
     p0_max: f64,
     rel_tol: f64,
-) -> PyCoreResult<Vec<PyCriticalThrust>> {
+) -> PyResult<Vec<PyCriticalThrust>> {
     let o = options(n_monitor, damping.map(|z| vec![z]), p0_max, rel_tol);
     let v = structure.inner.clone();
-    let cs = py.detach(|| stability::converged_critical_force(&v, &o, rtol, n_max))?;
-    in_si(py, &v, cs)
+    let cs = super::interruptible_all(py, |cancel| {
+        stability::converged_critical_force_until(&v, &o, rtol, n_max, cancel)
+    })?;
+    Ok(in_si(py, &v, cs)?)
 }
 
 /// P0cr of many jointed beams in parallel (rayon, GIL released; safe in forked children).
 ///
 /// A configuration whose solve fails is the outcome "failed" (code -2) with its reason in
-/// `error`; stable up to `p0_max` is "none" (code -1, p0 = inf).
+/// `error`; stable up to `p0_max` is "none" (code -1, p0 = inf). Ctrl-C stops it within one
+/// configuration's time: `KeyboardInterrupt` whose `partial` is the batch, the configurations
+/// not started "failed" with the reason "not computed: interrupted (Ctrl-C)".
 #[pyfunction]
 #[pyo3(signature = (l1, kr, ks, n_modes=8, n_monitor=DEFAULT_N_MONITOR, p0_max=DEFAULT_P0_MAX, rel_tol=DEFAULT_REL_TOL))]
 #[allow(clippy::too_many_arguments)]
@@ -511,7 +517,9 @@ fn critical_force_many<'py>(
         Vehicle::jointed_beam(c.l1, c.kr, c.ks).map_err(CoreErrorPy)?;
     }
     o.validate(n_modes).map_err(CoreErrorPy)?;
-    let res = py.detach(|| stability::critical_force_many(&configs, n_modes, &o));
+    let (res, raised) = super::interruptible(py, |cancel| {
+        stability::critical_force_many(&configs, n_modes, &o, cancel)
+    });
     let n = res.len();
     let mut out = PyCriticalForceBatch {
         p0: Vec::with_capacity(n),
@@ -541,7 +549,7 @@ fn critical_force_many<'py>(
             }
         }
     }
-    Ok(out)
+    super::finish_interruptible(py, out, raised)
 }
 
 /// The paper's jointed beam (validated): the vehicle preset, as a `VehicleStructure`.

@@ -270,7 +270,7 @@ class Rolloff:
             self,
             "frequency",
             _real_or_vehicle(
-                "rolloff_hz",
+                "rolloff_hz (Rolloff.frequency)",
                 self.frequency,
                 lo=0.0,
                 open_lo=True,

@@ -33,7 +33,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from flexlv import _core
-from flexlv._validate import as_finite_array, as_finite_float, as_int, as_real
+from flexlv._validate import as_finite_float, as_int, as_real, real_array
 
 if TYPE_CHECKING:
     from flexlv.dynamics.vehicle import Vehicle
@@ -151,7 +151,7 @@ def _search(vehicle: Vehicle, n: int, n_monitor, damping, p0_max) -> tuple:
     if p0_max is None:
         pm = _core.DEFAULT_P0_MAX
     else:
-        pm = vehicle.p0_nondimensional(as_finite_float("p0_max", p0_max, 0.0, open_lo=True))
+        pm = vehicle.p0_nondimensional(as_finite_float("p0_max", p0_max, 0.0, open_lo=True), "p0_max")
     return nm, _zeta(vehicle, damping, n), pm
 
 
@@ -211,15 +211,16 @@ def direction_control_map(
     ------
     TypeError, ValueError
         A bad argument (gains outside ``|gain| <= MAX_GAIN``, a sensor off the vehicle, ...).
+    KeyboardInterrupt
+        On Ctrl-C, within one point's time; its ``partial`` is the map of the points finished
+        by then (the others ``"failed"`` with the error ``"not computed: interrupted (Ctrl-C)"``).
     """
     vehicle = _vehicle(vehicle)
     g = _core.MAX_GAIN
-    gs = as_finite_array(
-        "gains", np.atleast_1d(gains), ndim=1, lo=-g, hi=g, allowed=f"-{g:g} <= gain <= {g:g}"
-    )
+    gs = real_array("gains", gains, ndim=1, lo=-g, hi=g, allowed=f"-{g:g} <= gain <= {g:g}", scalar=True)
     L = vehicle.length
-    xs = as_finite_array(
-        "sensor_x", np.atleast_1d(sensor_x), ndim=1, lo=0.0, hi=L, allowed=f"0 <= sensor_x <= L = {L:g} m"
+    xs = real_array(
+        "sensor_x", sensor_x, ndim=1, lo=0.0, hi=L, allowed=f"0 <= sensor_x <= L = {L:g} m", scalar=True
     )
     if gs.size == 0 or xs.size == 0:
         raise ValueError("gains and sensor_x must not be empty")
@@ -229,26 +230,36 @@ def direction_control_map(
     tip = [float(v) for v in modes.shape([1.0], 0)[0]]
     slopes = np.ascontiguousarray(modes.rotation(xs / L))
     w1 = float(modes.lam[0] ** 2) / vehicle.time_scale
-    thrust, code, ma, mb, freq, err = model.critical_map(
-        tip, [float(v) for v in gs], slopes, nm, z, pm, _core.DEFAULT_REL_TOL, vehicle.force_scale, w1
-    )
     from flexlv.maps.result import StabilityMap
     from flexlv.maps.vehicle_grid import kinds_of
 
-    kind = kinds_of(np.asarray(code))
-    found = np.isin(kind, ("flutter", "divergence"))
-    return StabilityMap(
-        names=("control.gain", "control.sensor_x"),
-        values=(gs, xs),
-        thrust=np.where(kind == "failed", np.nan, thrust),
-        kind=kind,
-        modes=np.stack([ma, mb], axis=-1).astype(np.int64),
-        frequency=np.where(found, freq, np.nan),
-        thrust_max=np.where(kind == "failed", np.nan, pm * vehicle.force_scale),
-        error=np.asarray(err, dtype=str).reshape(code.shape),
-        n_modes=model.n,
-        n_monitor=nm,
-        damping=None if z is None else tuple(float(v) for v in z),
-        vehicle=vehicle,
-        control=DirectionControl(0.0, L),
-    )
+    def result(arrays) -> StabilityMap:
+        thrust, code, ma, mb, freq, err = arrays
+        kind = kinds_of(np.asarray(code))
+        found = np.isin(kind, ("flutter", "divergence"))
+        return StabilityMap(
+            names=("control.gain", "control.sensor_x"),
+            values=(gs, xs),
+            thrust=np.where(kind == "failed", np.nan, thrust),
+            kind=kind,
+            modes=np.stack([ma, mb], axis=-1).astype(np.int64),
+            frequency=np.where(found, freq, np.nan),
+            thrust_max=np.where(kind == "failed", np.nan, pm * vehicle.force_scale),
+            error=np.asarray(err, dtype=str).reshape(code.shape),
+            n_modes=model.n,
+            n_monitor=nm,
+            damping=None if z is None else tuple(float(v) for v in z),
+            vehicle=vehicle,
+            control=DirectionControl(0.0, L),
+        )
+
+    try:
+        arrays = model.critical_map(
+            tip, [float(v) for v in gs], slopes, nm, z, pm, _core.DEFAULT_REL_TOL, vehicle.force_scale, w1
+        )
+    except KeyboardInterrupt as stop:
+        # the points finished before Ctrl-C; the others "failed", "not computed: interrupted"
+        if hasattr(stop, "partial"):
+            stop.partial = result(stop.partial)
+        raise
+    return result(arrays)

@@ -790,6 +790,17 @@ pub fn convergence(
     ns: &[usize],
     opts: &CriticalOptions,
 ) -> CoreResult<Vec<Critical>> {
+    convergence_until(vehicle, ns, opts, crate::parallel::Cancel::never())
+}
+
+/// [`convergence`] that stops when `cancel` is set: it looks at the flag before each mode
+/// count, and is then [`CoreError::Interrupted`].
+pub fn convergence_until(
+    vehicle: &Vehicle,
+    ns: &[usize],
+    opts: &CriticalOptions,
+    cancel: &crate::parallel::Cancel,
+) -> CoreResult<Vec<Critical>> {
     if ns.is_empty() || ns.len() > MAX_MODES {
         return Err(CoreError::InvalidInput {
             name: "n_modes",
@@ -798,6 +809,7 @@ pub fn convergence(
     }
     ns.iter()
         .map(|&n| {
+            cancel.check()?;
             let model = VehicleRitz::new(vehicle, n)?;
             let mut o = opts.clone();
             if let Some(z) = &opts.damping {
@@ -819,6 +831,17 @@ pub fn converged_critical_force(
     rtol: f64,
     n_max: usize,
 ) -> CoreResult<Vec<Critical>> {
+    converged_critical_force_until(vehicle, opts, rtol, n_max, crate::parallel::Cancel::never())
+}
+
+/// [`converged_critical_force`] that stops when `cancel` is set ([`convergence_until`]).
+pub fn converged_critical_force_until(
+    vehicle: &Vehicle,
+    opts: &CriticalOptions,
+    rtol: f64,
+    n_max: usize,
+    cancel: &crate::parallel::Cancel,
+) -> CoreResult<Vec<Critical>> {
     crate::error::check_closed(
         "rtol",
         rtol,
@@ -830,7 +853,7 @@ pub fn converged_critical_force(
     let mut out: Vec<Critical> = Vec::new();
     let mut n = 8usize.max(opts.n_monitor + 1).min(n_max);
     loop {
-        let c = convergence(vehicle, &[n], opts)?.remove(0);
+        let c = convergence_until(vehicle, &[n], opts, cancel)?.remove(0);
         let done = out.last().is_some_and(|p| {
             p.kind == c.kind && (c.kind == Kind::None || (p.p0 - c.p0).abs() <= rtol * c.p0)
         });
@@ -856,18 +879,20 @@ pub struct Configuration {
 
 /// P0cr of many configurations in parallel (rayon; faer runs sequentially inside).
 /// Each entry is computed exactly as a single [`critical_force`] call would. Safe in a forked
-/// child process (the process's pool, [`crate::parallel`]).
+/// child process (the process's pool, [`crate::parallel`]). Once `cancel` is set no further
+/// configuration starts: those are `Err(Interrupted)`, every finished one is kept.
 pub fn critical_force_many(
     configs: &[Configuration],
     n_modes: usize,
     opts: &CriticalOptions,
+    cancel: &crate::parallel::Cancel,
 ) -> Vec<CoreResult<Critical>> {
     let one = |c: &Configuration| -> CoreResult<Critical> {
         let beam = Vehicle::jointed_beam(c.l1, c.kr, c.ks)?;
         let model = VehicleRitz::new(&beam, n_modes)?;
         critical_force(&model, opts)
     };
-    crate::parallel::map(configs, one)
+    crate::parallel::map_results_until(configs, cancel, one)
 }
 
 #[cfg(test)]
@@ -942,6 +967,25 @@ mod tests {
         let c24 = crit_damped(24, 1e-12);
         assert!((103.0..=109.32).contains(&c24.p0), "{c24:?}");
         assert_eq!(c24.modes, (1, 2));
+    }
+
+    #[test]
+    fn a_cancelled_batch_keeps_what_finished_and_marks_the_rest() {
+        let configs: Vec<Configuration> = (0..6)
+            .map(|i| Configuration {
+                l1: 0.2 + 0.1 * i as f64,
+                kr: 3000.0,
+                ks: 3000.0,
+            })
+            .collect();
+        let o = CriticalOptions::default();
+        let cancel = crate::parallel::Cancel::new();
+        let all = critical_force_many(&configs, 8, &o, &cancel);
+        assert!(all.iter().all(Result::is_ok));
+        assert_eq!(all[0].as_ref().unwrap(), &crit(0.2, 3000.0, 3000.0, 8));
+        cancel.cancel();
+        let none = critical_force_many(&configs, 8, &o, &cancel);
+        assert!(none.iter().all(|r| *r == Err(CoreError::Interrupted)));
     }
 
     #[test]
