@@ -241,9 +241,9 @@ def test_ctrl_c_stops_the_map_command_with_a_message_and_keeps_its_checkpoint(tm
 def test_ctrl_c_stops_the_ascent_margins():
     # frozen-time margins over a dense ascent: one loop and one margins call per point
     body = """
-    from flexlv.control import ascent_margins, example_ascent
+    from flexlv.control import ascent_margins, example_ascent_points
     v = flexlv.Vehicle.paper_example()
-    pts = example_ascent(v, n_points=1000) * 5
+    pts = example_ascent_points(v, n_points=1000) * 5
     calling()
     ascent_margins(pts, vehicle=v)
     """

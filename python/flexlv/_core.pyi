@@ -25,6 +25,7 @@ __all__ = [
     "DEFAULT_N_MONITOR",
     "DEFAULT_P0_MAX",
     "DEFAULT_REL_TOL",
+    "DispersionBatch",
     "DivergenceError",
     "FLOQUET_DEFAULT_TOL",
     "FLOQUET_FIRST_STEPS",
@@ -63,6 +64,7 @@ __all__ = [
     "P0_LIMIT",
     "RitzModel",
     "STABLE_LN_RHO",
+    "StopFlag",
     "ThrustModel",
     "VEHICLE_MIN_PIECE",
     "VehicleLoopDefaults",
@@ -77,8 +79,11 @@ __all__ = [
     "converged_critical_force",
     "convergence",
     "critical_force_many",
+    "dispersions_batch",
+    "flight_airframe",
     "flight_condition_defaults",
     "flight_plant",
+    "flight_rigid_pitch",
     "integrate_modal",
     "loop_analyse",
     "loop_continuous_plant",
@@ -853,12 +858,14 @@ def loop_margins_sweep(
     criteria: MarginCriteria,
 ) -> tuple[MarginTable, NDArray[np.float64]]: ...
 
+@final
 class StopFlag:
-    def __init__(self) -> None: ...
+    def __new__(cls) -> StopFlag: ...
     def set(self) -> None: ...
     @property
     def is_set(self) -> bool: ...
 
+@final
 class DispersionBatch:
     @property
     def stable(self) -> NDArray[np.bool_]: ...

@@ -2,7 +2,7 @@
 //! Monte Carlo samples, the GIL released), its typed result `_core.DispersionBatch` and the
 //! `_core.StopFlag` a caller sets to stop a running call between samples.
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use flexlv_core::parallel::Cancel;
 use std::sync::Arc;
 
 use flexlv_core::closed_loop::{
@@ -20,7 +20,7 @@ use crate::CoreErrorPy;
 /// A flag shared with running core calls: `set()` makes them stop between samples.
 #[pyclass(name = "StopFlag", module = "flexlv._core", frozen)]
 pub struct PyStopFlag {
-    inner: Arc<AtomicBool>,
+    inner: Arc<Cancel>,
 }
 
 #[pymethods]
@@ -28,17 +28,17 @@ impl PyStopFlag {
     #[new]
     fn new() -> Self {
         Self {
-            inner: Arc::new(AtomicBool::new(false)),
+            inner: Arc::new(Cancel::new()),
         }
     }
     /// Ask every call holding this flag to stop.
     fn set(&self) {
-        self.inner.store(true, Ordering::Relaxed);
+        self.inner.cancel();
     }
     /// Whether the flag is set.
     #[getter]
     fn is_set(&self) -> bool {
-        self.inner.load(Ordering::Relaxed)
+        self.inner.is_cancelled()
     }
     fn __repr__(&self) -> String {
         format!("StopFlag(set={})", self.is_set())
@@ -171,7 +171,7 @@ fn dispersions_batch_py(
         reference: DEFAULT_LOOP.reference,
         criteria: criteria.core(),
     };
-    let flag = stop.map_or_else(|| Arc::new(AtomicBool::new(false)), |s| s.inner.clone());
+    let flag = stop.map_or_else(|| Arc::new(Cancel::new()), |s| s.inner.clone());
     let b = py
         .detach(|| dispersions_batch(&case, &flat, &flag))
         .map_err(CoreErrorPy)?;

@@ -223,3 +223,14 @@ def test_parts_are_validated_by_the_core_and_picklable():
         plant(v, 1e5, slosh=[(1.0, 2.0, 3.0)], n_modes=0)  # type: ignore[list-item]
     for part in (Engine(1.0, 2.0, 0.5, 3.0), SloshMode(1.0, 2.0, 3.0, 0.1), Sensor("rate", 2.0, -0.5)):
         assert pickle.loads(pickle.dumps(part)) == part
+
+
+def test_a_timoshenko_vehicle_is_refused_by_the_flight_plant():
+    """The plant's sensors and gimbal read the slope w', not the section rotation psi of a
+    Timoshenko segment: an error naming the vehicle, never an approximate plant."""
+    v = flexlv.Vehicle(segments=[flexlv.Segment(30.0, 5e10, 1000.0, shear_stiffness=2e9)])
+    with pytest.raises(ValueError, match="Bernoulli-Euler segments only"):
+        plant(v, 1e5, engine=Engine(29.0), sensors=[Sensor("attitude", 5.0)])
+    with pytest.raises(ValueError, match="Bernoulli-Euler segments only"):
+        flexlv.PitchLoop(v, engine=Engine(29.0), thrust=1e5)
+    assert plant(uniform(), 1e5, engine=Engine(29.0), sensors=[Sensor("attitude", 5.0)]) is not None

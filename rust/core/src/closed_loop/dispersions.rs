@@ -18,7 +18,7 @@
 //!
 //! The call checks `stop` between samples and thrusts and returns the samples finished by then.
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use crate::parallel::Cancel;
 
 use faer::Mat;
 
@@ -491,7 +491,7 @@ impl DispersionCase<'_> {
     fn evaluate(
         &self,
         smp: &Sample,
-        stop: &AtomicBool,
+        stop: &Cancel,
         out: &mut DispersionBatch,
         i: usize,
     ) -> Result<bool, Failure> {
@@ -500,7 +500,7 @@ impl DispersionCase<'_> {
         let fs = s.fs;
         let n_steps = sample_count(self.t_end, fs).map_err(Failure::Numerical)?;
         for (a, (&p0, &f_nom)) in self.p0s.iter().zip(self.nominal_frequency).enumerate() {
-            if stop.load(Ordering::Relaxed) {
+            if stop.is_cancelled() {
                 return Ok(false);
             }
             let num = Failure::Numerical;
@@ -608,7 +608,7 @@ fn run_adaptive(
 pub fn dispersions_batch(
     case: &DispersionCase<'_>,
     factors: &[f64],
-    stop: &AtomicBool,
+    stop: &Cancel,
 ) -> CoreResult<DispersionBatch> {
     let k = case.check(factors)?;
     let d = case.columns.len();
@@ -631,7 +631,7 @@ pub fn dispersions_batch(
         reasons: Vec::new(),
     };
     for i in 0..k {
-        if stop.load(Ordering::Relaxed) {
+        if stop.is_cancelled() {
             return Ok(out);
         }
         let row = &factors[i * d..(i + 1) * d];

@@ -402,6 +402,17 @@ pub(crate) fn coordinates(
         (0.0..=MAX_THRUST).contains(&setup.thrust),
         "0 <= thrust <= 1e10 N",
     )?;
+    if vehicle.segments.iter().any(|s| s.is_timoshenko()) {
+        // the sensor rows and the gimbal's lateral force read the slope w′ here (Eq. 9.3–9.9),
+        // which on a Timoshenko segment is not the section rotation ψ: refused, not approximated
+        return Err(CoreError::InvalidInput {
+            name: "vehicle",
+            reason: "the flight plant takes Bernoulli-Euler segments only (shear_stiffness=None, \
+                     rotary_inertia=0); a Timoshenko segment's sensors and gimbal read the section \
+                     rotation, which the flight plant does not model yet",
+        }
+        .into());
+    }
     let len = vehicle.length;
     let rb = RigidBody::of(vehicle);
     let shapes = Shapes {
