@@ -15,12 +15,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
 
 from flexlv.dynamics.vehicle import Joint, PointMass, Segment, Vehicle
 from flexlv.flight.parts import Actuator, Aerodynamics, Engine, Sensor, SloshMode
+
+if TYPE_CHECKING:
+    import control
 
 __all__ = ["Launcher", "example_launcher"]
 

@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import os
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
 
 from flexlv import _core
@@ -18,6 +18,9 @@ from flexlv._validate import as_finite_float, as_int
 from flexlv.dynamics.vehicle import Vehicle, _damping_list
 from flexlv.flight.parts import Actuator, Aerodynamics, Engine, Sensor, SloshMode, TransverseForce
 from flexlv.io.files import as_path
+
+if TYPE_CHECKING:
+    import control
 
 __all__ = ["nulling_blend", "plant", "save_mat"]
 
@@ -122,6 +125,8 @@ def plant(
     ritz = vehicle.model(n)._core if n > 0 else None
     zeta = (_damping_list(damping, n) or [0.0] * n) if n > 0 else []
     p = _core.flight_plant(vehicle._structure, ritz, t, engine, transverse_force, act, sl, aero, se, zeta)
+    import control  # the optional dependency, imported where it is used
+
     sys = control.StateSpace(
         p.a,
         p.b.reshape(-1, 1),
@@ -149,6 +154,7 @@ def save_mat(sys: control.StateSpace, path: str | os.PathLike) -> str:
     ValueError
         ``path`` a folder, in a folder that does not exist, or not writable.
     """
+    import control
     import scipy.io
 
     if not isinstance(sys, control.StateSpace):
