@@ -10,18 +10,24 @@ tanks (:class:`SloshTank`), its reference area and sensors — on an :class:`fle
 2. each tank's slosh pendulum has the mass and hinge of the liquid left and the frequency
    ``sqrt(a/ℓ)`` (Eq. 12.2); the aerodynamics are those of the row: q̄, V, CNα, x_cp and the
    drag as an axial coefficient (Eq. 12.3);
-3. the flight plant of §9 is the loop's airframe (Eq. 6.21); the PD gains are designed on the
-   rigid model of that point (Eq. 12.4), so they are scheduled with the flight condition;
-4. the loop's margins (rigid gain and phase, each bending mode gain- or phase-stabilised, each
-   slosh mode likewise) are those of the core on that open loop (:class:`AscentMarginTable`).
+3. the loop of that time is the flight loop, :class:`flexlv.PitchLoop` with the parts of the
+   time (``engine=``, ``slosh=``, ``aero=``, ``sensors=``, ``thrust=``;
+   :meth:`AscentLoop.flight_loop`): its airframe is the flight plant of §9.7 (Eq. 9.21-9.22,
+   the engine's inertial reaction, tail-wags-dog, included), its PD gains are designed on the
+   rigid pitch of that flight point (Eq. 9.24, 12.4), so they are scheduled with the flight
+   condition;
+4. the margins of each time are that loop's :meth:`flexlv.PitchLoop.margins` (rigid gain and
+   phase, each bending mode and each slosh mode gain- or phase-stabilised, Eq. 9.23;
+   :class:`AscentMarginTable`).
 
 :meth:`AscentLoop.simulate` runs the sampled loop over the ascent with the gains interpolated
 between the frozen times (Eq. 12.5-12.7, :class:`AscentResponse`).
 
-The engine's inertial reaction (tail-wags-dog, Eq. 9.10) needs the engine's angular acceleration
-inside the airframe; this airframe takes the engine angle from the loop's actuator, so the
-:class:`flexlv.flight.Engine` here carries the thrust only (its mass belongs to the structure's
-distribution anyway); an engine with mass or inertia is refused rather than dropped.
+The engine's mass is part of the structure, as the flight loop defines it
+(:class:`flexlv.flight.Engine`): the ascent's structure carries it (a point mass at the engine's
+centre of mass), the :class:`~flexlv.flight.Engine` adds the reaction of the engine's rotation
+about its gimbal (Eq. 9.10). An engine with mass or inertia needs a second-order actuator
+(the reaction follows the engine's angular acceleration, Eq. 9.22).
 
 Example
 -------
@@ -44,6 +50,7 @@ import numpy as np
 from flexlv import _core
 from flexlv._validate import as_finite_float, as_int
 from flexlv.ascent import Ascent, AscentState, Tank, vehicle_with_propellant
+from flexlv.control.loop import PitchLoop
 from flexlv.control.margins import LoopMargins, criteria_or_default
 from flexlv.control.operating_point import OperatingPoint, PlantGuard
 from flexlv.control.parts import (
@@ -57,7 +64,6 @@ from flexlv.control.parts import (
     Rolloff,
     SecondOrderActuator,
 )
-from flexlv.control.pitch import RigidPitch
 from flexlv.control.response import readonly
 from flexlv.dynamics.vehicle import Vehicle
 from flexlv.flight.parts import Actuator as PlantActuator
@@ -171,6 +177,8 @@ class FlightPoint:
     sensors : tuple of Sensor
     axial_acceleration : float
         ``a = (T − D)/m``, m/s² (Eq. 12.1; the slosh masses are part of ``m``).
+    slosh_tanks : tuple of str
+        The tank of each entry of ``slosh``.
     """
 
     state: AscentState
@@ -180,6 +188,7 @@ class FlightPoint:
     aero: Aerodynamics | None
     sensors: tuple
     axial_acceleration: float
+    slosh_tanks: tuple = ()
 
     @property
     def time(self) -> float:
@@ -193,40 +202,28 @@ class FlightPoint:
             [math.nan if s is None else math.sqrt(max(a, 0.0) / s.length) / (2 * math.pi) for s in self.slosh]
         )
 
-    def plant(self, n_modes: int = 4, damping=0.005):
-        """The continuous flight plant (:func:`flexlv.flight.plant`) from the engine angle."""
+    @property
+    def present_slosh(self) -> list[SloshMode]:
+        """The slosh modes of the tanks that are not empty, in the order of the tanks."""
+        return [s for s in self.slosh if s is not None]
+
+    def plant(self, n_modes: int = 4, damping=0.005, actuator: PlantActuator | None = None):
+        """The continuous flight plant (:func:`flexlv.flight.plant`) from the engine angle command
+        (``actuator`` default ideal; an engine with mass or inertia needs
+        ``flexlv.flight.Actuator.second_order``)."""
         from flexlv.flight.plant import plant
 
         return plant(
             self.vehicle,
             self.state.thrust,
             engine=self.engine,
-            actuator=PlantActuator.ideal(),
-            slosh=[s for s in self.slosh if s is not None],
+            actuator=PlantActuator.ideal() if actuator is None else actuator,
+            slosh=self.present_slosh,
             aero=self.aero,
             sensors=list(self.sensors),
             n_modes=n_modes,
             damping=damping,
         )
-
-
-def _rigid_design_model(fp: FlightPoint, plant) -> RigidPitch:
-    """Eq. 12.4: the Eq. 18 coefficients of the point's rigid vehicle (§9.4), for the gain design."""
-    f = plant.flight
-    m, inertia, x_g = f.total_mass, f.inertia, f.x_cg
-    thrust = fp.state.thrust
-    l_g = fp.engine.x_gimbal - x_g
-    if fp.aero is None:
-        n_alpha, v = 0.0, 0.0
-        x_cp = x_g
-    else:
-        n_alpha, v, x_cp = fp.aero.normal_force_slope, fp.aero.speed, fp.aero.x_cp
-    axial = thrust - (0.0 if fp.aero is None else fp.aero.drag)
-    a3 = -(n_alpha + axial) / (m * v) if v > 0 else 0.0
-    m_alpha = n_alpha * (x_g - x_cp) / inertia
-    b1 = thrust * l_g / inertia
-    b2 = -thrust / (m * v) if v > 0 else 0.0
-    return RigidPitch(a1=a3, a2=-m_alpha, a3=a3, a4=0.0, a5=1.0, a6=m_alpha, b1=b1, b2=b2)
 
 
 def _mode_signs(vehicle: Vehicle, n_modes: int) -> np.ndarray:
@@ -235,84 +232,30 @@ def _mode_signs(vehicle: Vehicle, n_modes: int) -> np.ndarray:
     return np.where(phi0 < 0.0, -1.0, 1.0)
 
 
-def _airframe(fp: FlightPoint, plant, n_modes: int, damping: np.ndarray) -> tuple[_core.Airframe, list[str]]:
-    """The flight plant as the loop's airframe (Eq. 6.21): its states aligned (Eq. 12.7), the
-    bending and slosh modes it has for the margins."""
-    a = np.array(plant.A)
-    b = np.array(plant.B).ravel()
-    c = np.array(plant.C)
-    names = list(plant.state_labels)
-    outputs = list(plant.output_labels)
-    if "attitude" not in outputs or "rate" not in outputs:
-        raise ValueError("sensors: the ascent loop needs an attitude and a rate sensor")
-    s = np.ones(len(names))
-    signs = _mode_signs(fp.vehicle, n_modes)
-    for k in range(n_modes):
-        for nm in (f"eta{k + 1}", f"eta{k + 1}_rate"):
-            s[names.index(nm)] = signs[k]
-    a = s[:, None] * a * s[None, :]
-    b = s * b
-    c = c * s[None, :]
-    a, b, c, names = _without_drift(a, b, c, names, "z", "slosh")
-    if fp.aero is None:  # q = 0: the drift velocity acts on nothing either (Eq. 12.8)
-        a, b, c, names = _without_drift(a, b, c, names, "z_rate", "_rate")
-    c_att = c[outputs.index("attitude")]
-    c_rate = c[outputs.index("rate")]
-    c_theta = np.zeros(len(names))
-    c_theta[names.index("theta")] = 1.0
-    # the modes the margins assess: the plant's oscillatory poles assigned to the uncoupled
-    # frequencies (least total log distance)
-    ev = np.linalg.eigvals(a)
-    osc = sorted({round(float(abs(e)), 12): e for e in ev if e.imag > 1e-9}.values(), key=abs)
-    w_bend = np.asarray(fp.vehicle.natural_frequencies(n_modes))
-    w_slosh = [2 * math.pi * f for f in fp.slosh_frequency if math.isfinite(f)]
-    zetas = list(damping) + [s_.damping for s_ in fp.slosh if s_ is not None]
-    uncoupled = [*w_bend, *w_slosh]
-    modes = [(w0 / (2 * math.pi), z0) for w0, z0 in zip(uncoupled, zetas)]  # when no pole is left
-    if osc:
-        from scipy.optimize import linear_sum_assignment
-
-        cost = np.abs(np.log(np.abs(np.array(osc))[None, :] / np.array(uncoupled)[:, None]))
-        for i, j in zip(*linear_sum_assignment(cost)):
-            e = osc[j]
-            modes[i] = (float(abs(e) / (2 * math.pi)), float(-e.real / abs(e)))
-    af = _core.Airframe(
-        np.ascontiguousarray(a),
-        b.tolist(),
-        c_att.tolist(),
-        c_rate.tolist(),
-        c_theta=c_theta.tolist(),
-        c_slope=(c_att - c_theta).tolist(),
-        modes=modes,
-    )
-    return af, names
-
-
-def _without_drift(a, b, c, names: list[str], drift: str, kind: str):
-    """Eq. 12.8: the plant without the uniform lateral translation of the vehicle and the slosh
-    masses together (position, or velocity at q = 0), which no sensor sees and which acts on no
-    other state; the slosh coordinates become relative to the drift."""
-    n = len(names)
-    iz = names.index(drift)
-    if kind == "slosh":
-        rel = [i for i, nm in enumerate(names) if nm.startswith("slosh") and not nm.endswith("_rate")]
-    else:
-        rel = [i for i, nm in enumerate(names) if nm.startswith("slosh") and nm.endswith("_rate")]
-    v = np.zeros(n)
-    v[[iz, *rel]] = 1.0
-    scale = max(float(np.max(np.abs(a))), 1.0)
-    if not (
-        np.max(np.abs(a @ v)) <= 1e-9 * scale and np.max(np.abs(c @ v)) <= 1e-12 * max(np.max(np.abs(c)), 1.0)
-    ):
+def _airframe_states(fp: FlightPoint, n_modes: int, n_states: int) -> list[str]:
+    """Names of the flight airframe's states (Eq. 9.21): ``[q, q̇]`` with ``q = (z, θ, η1..,
+    slosh_<tank>..)`` less the drift ``z`` and, when no aerodynamic term reads it (vacuum or
+    V = 0), its rate ``z_rate`` (the core leaves out the states that drive nothing)."""
+    q = ["z", "theta", *(f"eta{k + 1}" for k in range(n_modes))]
+    q += [f"slosh_{tank}" for tank, s in zip(fp.slosh_tanks, fp.slosh) if s is not None]
+    names = [nm for nm in q + [f"{nm}_rate" for nm in q] if nm != "z"]
+    if n_states == len(names) - 1:
+        names.remove("z_rate")
+    if n_states != len(names):
         raise RuntimeError(
-            f"the flight plant's {drift} translation is not free; the reduction of Eq. 12.8 does not apply"
+            f"the flight airframe has {n_states} states; expected {len(names)} or {len(names) - 1}"
         )
-    keep = [i for i in range(n) if i != iz]
-    t = np.eye(n)[:, keep]
-    w = np.eye(n)[keep, :]
-    for i in rel:
-        w[keep.index(i), iz] = -1.0
-    return w @ a @ t, w @ b, c @ t, [names[i] for i in keep]
+    return names
+
+
+def _state_signs(names: list[str], signs: np.ndarray) -> np.ndarray:
+    """Eq. 12.7: +1, or the sign of mode k for ``eta<k>`` and ``eta<k>_rate``."""
+    out = np.ones(len(names))
+    for i, nm in enumerate(names):
+        hit = re.fullmatch(r"eta([0-9]+)(_rate)?", nm)
+        if hit is not None:
+            out[i] = signs[int(hit.group(1)) - 1]
+    return out
 
 
 @dataclass(frozen=True)
@@ -565,7 +508,10 @@ class AscentLoop:
     ascent : flexlv.ascent.Ascent
         The table of frozen times (the vehicle of each with its propellant).
     engine : flexlv.flight.Engine
-        The gimballed engine (thrust only: ``mass = inertia = 0``; its mass is in the structure).
+        The gimballed engine with its mass, centre-of-mass offset and inertia: the reaction of
+        its rotation (tail-wags-dog, Eq. 9.10) is in the airframe of every time. Its mass is part
+        of the structure (put it in the ascent's dry structure, as for :class:`flexlv.PitchLoop`);
+        with mass or inertia the ``actuator`` must be a :class:`SecondOrderActuator`.
     reference_area : float
         S, m² (the normal force ``q̄ S CNα α``; the drag column gives ``C_A = D/(q̄ S)``).
     slosh : sequence of SloshTank
@@ -606,12 +552,6 @@ class AscentLoop:
             raise TypeError(f"ascent must be a flexlv.ascent.Ascent, got {type(ascent).__name__}")
         if not isinstance(engine, Engine):
             raise TypeError(f"engine must be a flexlv.flight.Engine, got {type(engine).__name__}")
-        if engine.mass != 0.0 or engine.inertia != 0.0:
-            raise ValueError(
-                f"engine: mass = {engine.mass:g} kg, inertia = {engine.inertia:g} kg m^2; allowed: 0 and 0 "
-                "(the ascent loop's airframe takes the engine angle from the loop's actuator, without the "
-                "engine's inertial reaction; put the engine's mass in the structure)"
-            )
         if engine.x_gimbal > ascent.structure.length:
             raise ValueError(
                 f"engine.x_gimbal = {engine.x_gimbal:g} m; allowed: <= L = {ascent.structure.length:g} m"
@@ -619,6 +559,12 @@ class AscentLoop:
         if not isinstance(actuator, (Actuator, SecondOrderActuator)):
             raise TypeError(
                 f"actuator must be an Actuator or SecondOrderActuator, got {type(actuator).__name__}"
+            )
+        if (engine.mass != 0.0 or engine.inertia != 0.0) and not isinstance(actuator, SecondOrderActuator):
+            raise ValueError(
+                f"actuator: a first-order actuator with an engine of mass {engine.mass:g} kg and inertia "
+                f"{engine.inertia:g} kg m^2; allowed: a SecondOrderActuator (the engine's reaction "
+                "follows its angular acceleration, Eq. 9.22), or an engine with mass = inertia = 0"
             )
         if not isinstance(controller, BandwidthDesign):
             raise TypeError(f"controller must be a BandwidthDesign, got {type(controller).__name__}")
@@ -695,57 +641,66 @@ class AscentLoop:
                 axial_coefficient=state.drag / (q * self.reference_area),
             )
         accel = (state.thrust - state.drag) / mass
-        return FlightPoint(state, vehicle, self.engine, slosh, aero, self.sensors, float(accel))
+        return FlightPoint(
+            state,
+            vehicle,
+            self.engine,
+            slosh,
+            aero,
+            self.sensors,
+            float(accel),
+            tuple(s.tank for s in self.slosh),
+        )
 
     def points(self) -> tuple[FlightPoint, ...]:
         """The flight parts of every row of the table."""
         return tuple(self._point(s) for s in self.ascent.points())
 
-    def _loop(self, fp: FlightPoint, gains: tuple[float, float] | None, notch_frequency):
-        """The operating point of ``fp`` (gains designed there unless given), its state names."""
-        from flexlv.control.loop import PitchLoop
-
-        plant = fp.plant(self.n_modes, self.damping)
-        rigid = _rigid_design_model(fp, plant)
+    def _flight_loop(self, fp: FlightPoint, gains: tuple[float, float] | None = None) -> PitchLoop:
+        """The flight loop of ``fp`` (gains designed on its rigid pitch unless given)."""
         if gains is None:
-            kp, kd = _core.pd_gains(list(rigid.a), list(rigid.b), self.bandwidth, self.controller.damping)
+            c = self.controller
+            controller: PDController | BandwidthDesign = BandwidthDesign(
+                self.bandwidth, c.damping, c.ki, c.delay_samples
+            )
         else:
-            kp, kd = gains
-        controller = PDController(kp, kd, self.controller.ki, self.controller.delay_samples)
-        loop = PitchLoop(
+            controller = PDController(gains[0], gains[1], self.controller.ki, self.controller.delay_samples)
+        return PitchLoop(
             fp.vehicle,
             controller=controller,
             actuator=self.actuator,
             filters=self.filters,
             fs=self.fs,
-            rigid=rigid,
             n_modes=self.n_modes,
             damping=self.damping,
-        )
-        af, names = _airframe(fp, plant, self.n_modes, np.full(self.n_modes, self.damping))
-        notch = None if notch_frequency is None else "fixed"
-        cfg = loop.config(notch, notch_frequency)
-        point = OperatingPoint(
+            engine=self.engine,
+            slosh=fp.present_slosh,
+            aero=fp.aero,
+            sensors=list(self.sensors),
             thrust=fp.state.thrust,
-            notch=notch,
-            notch_frequency=notch_frequency,
-            notch_start=notch_frequency,
-            elastic=None,
-            airframe=af,
-            config=cfg,
-            fs=self.fs,
-            min_frequency=loop.min_frequency(),
-            deflection_limit=loop.deflection_limit,
-            rate_limit=loop.rate_limit,
-            plain_config=loop.config(None),
         )
-        return point, names, (float(kp), float(kd))
+
+    def flight_loop(self, t: float) -> PitchLoop:
+        """The flight loop frozen at flight time ``t`` [s]: :class:`flexlv.PitchLoop` of the
+        vehicle of that time with its engine, the slosh modes present, the aerodynamics of the
+        row and the sensors, its gains designed at the thrust of that time (Eq. 12.1-12.4).
+        ``flight_loop(t).margins([thrust], ...)`` are the margins of the table's row."""
+        return self._flight_loop(self.flight_point(t))
+
+    def _loop(self, fp: FlightPoint, gains: tuple[float, float] | None, notch_frequency):
+        """The flight loop of ``fp``, its operating point at the thrust of ``fp`` with a fixed
+        notch at ``notch_frequency`` (None: no notch) and the gains."""
+        loop = self._flight_loop(fp, gains)
+        notch = None if notch_frequency is None else "fixed"
+        point = loop.at(fp.state.thrust, notch, notch_frequency=notch_frequency)
+        return loop, point, (float(loop.kp), float(loop.kd))
 
     def operating_point(self, t: float, notch_frequency: float | None = None) -> OperatingPoint:
         """The loop frozen at flight time ``t`` [s] with its gains designed there and a fixed
-        notch at ``notch_frequency`` [Hz] (None: no notch); its ``open_loop()``, ``margins()``,
-        ``bode()``... are those of the flight plant (Eq. 6.21)."""
-        return self._loop(self.flight_point(t), None, self._notch(notch_frequency))[0]
+        notch at ``notch_frequency`` [Hz] (None: no notch): ``flight_loop(t).at(thrust, ...)``;
+        its ``open_loop()``, ``margins()``, ``bode()``... are those of the flight plant
+        (Eq. 9.21)."""
+        return self._loop(self.flight_point(t), None, self._notch(notch_frequency))[1]
 
     def _notch(self, notch_frequency):
         if notch_frequency is None:
@@ -764,7 +719,10 @@ class AscentLoop:
 
         ``notch_frequency``: None (no notch), a frequency [Hz] for a fixed notch at every time,
         or ``"bending1"``, ``"bending2"``...: a notch scheduled on that bending mode's frequency
-        under each time's thrust (the plant's pole, as the filter of a scheduled design tracks it).
+        under each time's thrust (Eq. 9.23, as the filter of a scheduled design tracks it).
+
+        Each row is :meth:`flexlv.PitchLoop.margins` of :meth:`flight_loop` at that time (the
+        bending modes, then the slosh modes present, Eq. 9.23).
         """
         crit = criteria_or_default(criteria)
         pts = self.points()
@@ -786,13 +744,13 @@ class AscentLoop:
                         f"notch_frequency = {notch_frequency!r}; allowed: None, a frequency in Hz or "
                         f"'bending1' ... 'bending{nb}'"
                     )
-                probe, _, _ = self._loop(fp, None, None)
-                nf = self._notch(probe.airframe.modes[int(hit.group(1)) - 1][0])
+                loop = self._flight_loop(fp)
+                nf = self._notch(loop.airframe(fp.state.thrust).modes[int(hit.group(1)) - 1][0])
             else:
+                loop = self._flight_loop(fp)
                 nf = self._notch(notch_frequency)
-            point, _, g = self._loop(fp, None, nf)
-            with PlantGuard("thrust", fp.state.thrust):
-                m = point.margins(crit)
+            g = (float(loop.kp), float(loop.kd))
+            m = loop.margins([fp.state.thrust], None if nf is None else "fixed", notch_frequency=nf, criteria=crit)
             rows.append(m)
             gains.append(g)
             nfs.append(math.nan if nf is None else nf)
@@ -890,6 +848,7 @@ class AscentLoop:
         starts, kps, kds, rho = [], [], [], []
         x = None
         prev_names: list[str] | None = None
+        prev_signs = np.ones(0)
         k = 0
         while k < n_total:
             m = min(per, n_total - k)
@@ -900,7 +859,8 @@ class AscentLoop:
             nf_row = schedule.notch_frequency
             nf = None if np.all(np.isnan(nf_row)) else float(np.interp(t_mid, schedule.time, nf_row))
             fp = self.flight_point(t_mid)
-            point, names, _ = self._loop(fp, (kp, kd), nf)
+            _, point, _ = self._loop(fp, (kp, kd), nf)
+            names = _airframe_states(fp, self.n_modes, point.airframe.n_states)
             with PlantGuard("thrust", fp.state.thrust):
                 ol = _core.loop_open_loop(point.config, point.airframe, point.notch_frequency)
             a, b, c, d = (np.asarray(v, dtype=float) for v in (ol.a, ol.b, ol.c, ol.d))
@@ -910,12 +870,13 @@ class AscentLoop:
             mcl = a - b @ np.linalg.solve(np.eye(d.shape[0]) + d, c)  # Eq. 12.6: u = −y
             n_act = ol.plant_states - point.airframe.n_states
             labels = _state_labels(names, n_act, a.shape[0], ol.plant_states)
+            signs = _state_signs(labels, _mode_signs(fp.vehicle, self.n_modes))
             if x is None:
                 x = np.zeros(a.shape[0])
                 x[labels.index("theta")] = th0
-            else:
-                x = _carry(x, prev_names, labels)  # type: ignore[arg-type]
-            prev_names = labels
+            else:  # Eq. 12.7: carried in the basis of modes positive at the nose
+                x = signs * _carry(prev_signs * x, prev_names, labels)  # type: ignore[arg-type]
+            prev_names, prev_signs = labels, signs
             c_th = np.zeros(a.shape[0])
             c_th[labels.index("theta")] = 1.0
             c_att = np.zeros(a.shape[0])
@@ -1028,7 +989,9 @@ def example_launcher_ascent(n_points: int = 11, **loop) -> AscentLoop:
                                 rising 10 % over the burn, gravity turn through the ISA
                                 atmosphere, diameter 3.7 m; max-q of 32.5 kPa at 63 s, V = 414
                                 m/s (near Mach 1.3)
-    engine                      thrust through the gimbal at 68.3 m
+    engine                      :data:`flexlv.flight.example_launcher`'s: gimbal at 68.3 m,
+                                9 t with its centre of mass 1.0 m aft of the gimbal and
+                                1.5e4 kg m² about it (the tail-wags-dog zero near 4.4 Hz)
     slosh                       stage 1 oxygen: 5.3 % of the liquid left, pendulum 0.9 m hinged
                                 0.3 m ahead of the surface; stage 2: 4.1 %, 0.8 m; 1 % damping
     actuator                    second order, 8 Hz, ζ = 0.7, 0.35 rad/s, 0.12 rad
@@ -1050,7 +1013,7 @@ def example_launcher_ascent(n_points: int = 11, **loop) -> AscentLoop:
         n_points=n_points,
         burning=["stage1_lox", "stage1_fuel"],
     )
-    loop.setdefault("engine", Engine(x_gimbal=lv.engine.x_gimbal))
+    loop.setdefault("engine", lv.engine)
     loop.setdefault("reference_area", math.pi * 3.7**2 / 4.0)
     loop.setdefault(
         "slosh",

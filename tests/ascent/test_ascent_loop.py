@@ -162,6 +162,7 @@ def test_frozen_schedule_equals_the_frozen_time_simulation():
     run = _core.loop_simulate(op.config, op.airframe, n / al.fs, np.zeros(n), init)
     np.testing.assert_allclose(r.theta, run.theta[:n], rtol=0, atol=1e-9 * 0.01)
     np.testing.assert_allclose(r.theta_t, run.theta_t[:n], rtol=0, atol=1e-9 * 0.01)
+    np.testing.assert_allclose(r.delta, run.delta[:n], rtol=0, atol=1e-9 * 0.01)
 
 
 def test_scheduled_simulation_stays_stable_over_the_ascent(paper):
@@ -179,10 +180,16 @@ def test_scheduled_simulation_stays_stable_over_the_ascent(paper):
 
 def test_errors_name_the_parameter(launcher):
     asc = launcher.ascent
-    with pytest.raises(ValueError, match=r"engine: mass = 9000 kg"):
+    with pytest.raises(ValueError, match=r"actuator: a first-order actuator with an engine of mass 9000 kg"):
         AscentLoop(asc, engine=flexlv.flight.Engine(68.3, mass=9000.0, cg_offset=1.0), reference_area=10.0)
     with pytest.raises(ValueError, match=r"slosh\[0\]\.tank = 'nope'"):
-        AscentLoop(asc, engine=launcher.engine, reference_area=10.0, slosh=[SloshTank("nope", 0.1, 1.0)])
+        AscentLoop(
+            asc,
+            engine=launcher.engine,
+            actuator=launcher.actuator,
+            reference_area=10.0,
+            slosh=[SloshTank("nope", 0.1, 1.0)],
+        )
     with pytest.raises(ValueError, match=r"SloshTank\.mass_fraction = 1\.5 is out of range"):
         SloshTank("stage2", 1.5, 1.0)
     with pytest.raises(TypeError, match="ascent must be"):

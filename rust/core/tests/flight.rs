@@ -423,8 +423,13 @@ fn the_loop_airframe_behind_the_loop_actuator_is_the_flight_plant() {
         }
     }
     // the monitors: θ − θT is the bending slope the attitude sensor sees
-    assert_eq!(af.modes.len(), 4);
-    assert!(af.modes.windows(2).all(|w| w[0].0 <= w[1].0));
+    // the modes assessed: the 4 bending modes under the thrust, then the slosh pendulum at
+    // √(a/ℓ) with its damping (Eq. 9.23)
+    assert_eq!(af.modes.len(), 5);
+    assert!(af.modes[..4].windows(2).all(|w| w[0].0 <= w[1].0));
+    let f_slosh = (fp.axial_acceleration / 0.5).sqrt() / (2.0 * std::f64::consts::PI);
+    assert!((af.modes[4].0 - f_slosh).abs() <= 1e-12 * f_slosh);
+    assert_eq!(af.modes[4].1, 0.02);
     // the engine's reaction needs δ̈: a first-order actuator is refused, naming the actuator
     let first = PitchActuator::with_dynamics(
         flexlv_core::pitch::ActuatorDynamics::FirstOrder { tau: 0.01 },

@@ -14,7 +14,9 @@
 //! (r̄, h̄ the blended rotation and lateral rows of each sensor kind). The loop's second-order
 //! actuator supplies δ̈ = ω²(u − δ) − 2ζω·δ̇ (Eq. 9.22, in [`crate::closed_loop::plant`]). The
 //! structural modes the margins assess are the bending poles of the elastic block of K and C
-//! (Eq. 9.23): the vehicle's modes under the thrust at the flight point.
+//! (Eq. 9.23): the vehicle's modes under the thrust at the flight point, then one per slosh
+//! pendulum at its frequency √(a/ℓ) with its damping ratio (Eq. 9.23, in the order given; none in
+//! vacuum without axial acceleration, a = 0).
 //!
 //! The rigid pitch of the flight point (Eq. 18 in α and q, Eq. 9.24) designs the controller and
 //! drives the adaptive notch's onboard model:
@@ -59,6 +61,7 @@ pub fn loop_airframe(
         bq,
         eq,
         sensors,
+        acc,
         ..
     } = coordinates(vehicle, ritz, &ideal)?;
     let row = |kind: &str| sensors.iter().find(|(k, _, _)| *k == kind);
@@ -131,11 +134,20 @@ pub fn loop_airframe(
     // the bending modes under the thrust: the elastic block of K and C (unit modal masses)
     let k_e: Vec<f64> = (0..nm * nm).map(|q| kq[(2 + q / nm, 2 + q % nm)]).collect();
     let c_e: Vec<f64> = (0..nm * nm).map(|q| cq[(2 + q / nm, 2 + q % nm)]).collect();
-    let modes = if nm > 0 {
+    let mut modes = if nm > 0 {
         structural_modes(nm, &k_e, &c_e)?
     } else {
         Vec::new()
     };
+    // the slosh pendulums in the axial acceleration (Eq. 9.23): assessed like the bending modes
+    if acc > 0.0 {
+        modes.extend(
+            setup
+                .slosh
+                .iter()
+                .map(|s| (s.frequency(acc) / (2.0 * std::f64::consts::PI), s.damping)),
+        );
+    }
     Ok(Airframe::new(
         m,
         &av,
