@@ -3,13 +3,17 @@ Margins of a two-stage launcher along its ascent
 ================================================
 
 A 70 m, 545 t two-stage launcher of public order-of-magnitude data
-(:func:`flexlv.ascent_loop.example_launcher_ascent`): a gimballed engine, two slosh tanks (the
+(:func:`flexlv.ascent_loop.example_launcher_ascent`): a gimballed 9 t engine with its inertia
+(its reaction, tail-wags-dog, is in the airframe of every time), two slosh tanks (the
 first stage's oxygen, draining, and the second stage's, full), the aerodynamics of an ISA gravity
 turn with max-q of 32.5 kPa near Mach 1.3, and the first-stage burn as an ascent table on which 347 t of
 propellant leave. At every frozen time the vehicle is rebuilt with the propellant left, its
-bending modes, slosh frequencies ``sqrt(a/ℓ)`` and aerodynamics recomputed, the PD gains designed
-on its rigid model, and the margins of the sampled loop evaluated (docs/theory.md §12).
+bending modes, slosh frequencies ``sqrt(a/ℓ)`` and aerodynamics recomputed; the loop of that
+time is the flight loop (:class:`flexlv.PitchLoop` with the parts of that time, PD gains designed
+on its rigid pitch) and the row's margins are that loop's (docs/theory.md §12).
 """
+
+import math
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -48,6 +52,24 @@ plt.show()
 designed = example_launcher_ascent(n_points=11, controller=LAUNCHER_CONTROLLER, filters=LAUNCHER_FILTERS)
 m = designed.margins("bending1")
 print("criteria met at every time:", bool(np.all(m.meets_criteria)))
+
+
+def cell(v: float, fmt: str) -> str:
+    """A table cell: '—' for a mode that is not there (NaN), the page's minus sign."""
+    return "—" if math.isnan(v) else format(v, fmt).replace("-", "−")
+
+
+# the table of the page "Launcher", row by row
+for r in m.table():
+    lox = "—" if r["slosh_stage1_lox_stabilisation"] == "" else f"{r['slosh_stage1_lox_margin']:.1f}"
+    print(
+        f"| {r['time']:.0f} | {r['dynamic_pressure'] / 1e3:.1f} | {r['mass'] / 1e3:.0f} | "
+        f"{r['axial_acceleration']:.1f} | {r['bending_frequency']:.3f} | {r['bending_frequency_2']:.2f} | "
+        f"{cell(r['slosh_stage1_lox_frequency'], '.2f')} / {r['slosh_stage2_frequency']:.2f} | "
+        f"{r['kp']:.3f} | {r['kd']:.3f} | {r['phase_margin_deg']:.1f} | "
+        f"{cell(r['lower_gain_margin_db'], '.1f')} | {r['bending_margin']:.1f} | "
+        f"{r['bending_margin_2']:.1f} | {lox} | {r['slosh_stage2_margin']:.1f} |"
+    )
 m.plot()
 plt.show()
 

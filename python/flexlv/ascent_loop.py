@@ -88,6 +88,10 @@ _BENDING = re.compile(r"bending([0-9]+)")
 #: A tank whose slosh mass falls below this fraction of its slosh mass when full has no slosh
 #: mode (an empty tank; Eq. 12.2).
 MIN_SLOSH_FRACTION = 1e-3
+#: A row whose dynamic pressure falls below this (Pa) is vacuum or lift-off: no aerodynamic term
+#: (Eq. 12.3; 1e-5 N on 10 m², and the speed of the row may then be so small that the rigid
+#: pitch's ``T/(m V)`` of Eq. 9.24 has no meaning).
+MIN_DYNAMIC_PRESSURE = 1e-6
 
 
 @dataclass(frozen=True)
@@ -631,7 +635,7 @@ class AscentLoop:
         mass = vehicle.mass + sum(s.mass for s in slosh if s is not None)
         q = state.dynamic_pressure
         aero = None
-        if q > 0.0:
+        if q >= MIN_DYNAMIC_PRESSURE:
             aero = Aerodynamics(
                 dynamic_pressure=q,
                 speed=state.speed,
@@ -750,7 +754,9 @@ class AscentLoop:
                 loop = self._flight_loop(fp)
                 nf = self._notch(notch_frequency)
             g = (float(loop.kp), float(loop.kd))
-            m = loop.margins([fp.state.thrust], None if nf is None else "fixed", notch_frequency=nf, criteria=crit)
+            m = loop.margins(
+                [fp.state.thrust], None if nf is None else "fixed", notch_frequency=nf, criteria=crit
+            )
             rows.append(m)
             gains.append(g)
             nfs.append(math.nan if nf is None else nf)

@@ -341,7 +341,8 @@ fn flight_plant(
 
 /// The flight plant as the pitch loop's airframe (docs/theory.md Eq. 9.21): driven by the
 /// engine angle δ and its acceleration δ̈, sensed by the blended attitude and rate (at least one
-/// sensor of each kind), the bending modes under the thrust as the modes the margins assess.
+/// sensor of each kind), the bending modes under the thrust and then the slosh pendulums at
+/// √(a/ℓ) as the modes the margins assess (Eq. 9.23).
 #[pyfunction]
 #[pyo3(signature = (structure, ritz, thrust, engine_, transverse_force, slosh_, aero_, sensors, damping))]
 #[allow(clippy::too_many_arguments)]

@@ -51,7 +51,12 @@ def _by_hand(al, i: int) -> flexlv.PitchLoop:
     aero = None
     if st.dynamic_pressure > 0:
         aero = Aerodynamics(
-            st.dynamic_pressure, st.speed, s_ref, st.cn_alpha, st.x_cp, st.drag / (st.dynamic_pressure * s_ref)
+            st.dynamic_pressure,
+            st.speed,
+            s_ref,
+            st.cn_alpha,
+            st.x_cp,
+            st.drag / (st.dynamic_pressure * s_ref),
         )
     lv = example_launcher()
     return flexlv.PitchLoop(

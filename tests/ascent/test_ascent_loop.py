@@ -205,8 +205,10 @@ def test_the_launcher_design_meets_the_criteria_along_the_ascent():
     criteria met; without it the first bending mode destabilises the loop."""
     plain = example_launcher_ascent(n_points=4, filters=flexlv.FilterChain(rolloff=None)).margins()
     assert not np.any(plain.stable)
-    # the vehicle-following default roll-off alone meets the criteria at no frozen time
-    assert not np.any(example_launcher_ascent(n_points=4).margins().meets_criteria)
+    # the vehicle-following default roll-off alone stabilises every frozen time, meets the
+    # criteria at none
+    default = example_launcher_ascent(n_points=4).margins()
+    assert np.all(default.stable) and not np.any(default.meets_criteria)
     designed = example_launcher_ascent(
         n_points=4, controller=LAUNCHER_CONTROLLER, filters=LAUNCHER_FILTERS
     ).margins("bending1")
@@ -226,8 +228,8 @@ def test_the_launcher_page_quotes_the_margins():
     assert np.all(m.meets_criteria)
     # the flight with the scheduled gains, as the page tells it
     r = designed.simulate(m, segment=5.0, initial_attitude=math.radians(0.5))
-    assert np.degrees(np.max(np.abs(r.theta[r.time > 30.0]))) < 0.02
-    assert np.degrees(np.max(np.abs(r.delta))) < 5.2
+    assert np.degrees(np.max(np.abs(r.theta[r.time > 13.0]))) < 0.02
+    assert np.degrees(np.max(np.abs(r.delta))) < 0.09
     assert np.all(r.spectral_radius < 1.0)
     for r in m.table():
         lox = "—" if r["slosh_stage1_lox_stabilisation"] == "" else f"{r['slosh_stage1_lox_margin']:.1f}"
