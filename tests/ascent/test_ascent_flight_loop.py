@@ -125,11 +125,31 @@ def test_the_engine_reaction_is_accepted_and_matters(designed_margins):
         example_launcher_ascent(n_points=3, actuator=flexlv.Actuator())
 
 
+def _tail_wags_dog_zeros(al) -> list[tuple[float, float, float]]:
+    """Per frozen time: the expected zero ω_z = sqrt(T l_g / (m_e l_e l_g + I_G)) [rad/s] with the
+    thrust and centre of mass of that time, the nearest zero of the rigid attitude / actuator
+    command transfer relative to it, and m_e/m."""
+    e = al.engine
+    out = []
+    for fp in al.points():
+        thrust = fp.state.thrust
+        rigid = al.flight_loop(fp.time).at(thrust, elastic=False).plant()
+        # the rigid flight plant's centre of mass (an independent build: the flight module's)
+        x_cg = fp.plant(0, actuator=flexlv.flight.Actuator.second_order(2 * math.pi * 8.0, 0.7)).flight.x_cg
+        lg = e.x_gimbal - x_cg
+        wz = math.sqrt(thrust * lg / (e.mass * e.cg_offset * lg + e.inertia_about_gimbal))
+        zeros = control.zeros(control.ss(rigid.A, rigid.B, rigid.C[:1], rigid.D[:1]))
+        out.append((wz, float(np.min(np.abs(zeros - 1j * wz)) / wz), e.mass / fp.vehicle.mass))
+    return out
+
+
 def test_tail_wags_dog_zero_at_every_frozen_time():
-    """Rigid vehicle in vacuum (the launcher's burn with q̄ = 0): the attitude / engine-angle
-    transfer of every time has its zeros at ±j sqrt(T l_g / (m_e l_e l_g + I_G)) (Eq. 9.11), with
-    the thrust and the centre of mass of that time, to the order of m_e/m."""
-    src = example_launcher_ascent(n_points=4).ascent
+    """The attitude / engine-angle transfer of the rigid airframe of every frozen time has its
+    zeros at ±j sqrt(T l_g / (m_e l_e l_g + I_G)) (Eq. 9.11), with the thrust and the centre of
+    mass of that time: exactly in vacuum (the launcher's burn with q̄ = 0, no slosh), to the order
+    of m_e/m on the real ascent with its aerodynamics and slosh."""
+    real = example_launcher_ascent(n_points=4)
+    src = real.ascent
     n = src.time.size
     vac = Ascent(
         src.structure,
@@ -144,25 +164,16 @@ def test_tail_wags_dog_zero_at_every_frozen_time():
         drag=np.zeros(n),
     )
     lv = example_launcher()
-    e = lv.engine
-    al = flexlv.ascent_loop.AscentLoop(
-        vac, engine=e, reference_area=10.75, sensors=lv.sensors, actuator=ACTUATOR
+    vacuum = flexlv.ascent_loop.AscentLoop(
+        vac, engine=lv.engine, reference_area=10.75, sensors=lv.sensors, actuator=ACTUATOR
     )
-    zeros_hz = []
-    for fp in al.points():
-        thrust = fp.state.thrust
-        loop = al.flight_loop(fp.time)
-        rigid = loop.at(thrust, elastic=False).plant()
-        # the rigid flight plant's centre of mass (an independent build: the flight module's)
-        x_cg = fp.plant(0, actuator=flexlv.flight.Actuator.second_order(2 * math.pi * 8.0, 0.7)).flight.x_cg
-        lg = e.x_gimbal - x_cg
-        wz = math.sqrt(thrust * lg / (e.mass * e.cg_offset * lg + e.inertia_about_gimbal))
-        zeros = control.zeros(control.ss(rigid.A, rigid.B, rigid.C[:1], rigid.D[:1]))
-        near = np.min(np.abs(zeros - 1j * wz)) / wz
-        assert near < 2 * e.mass / fp.vehicle.mass, (fp.time, wz, zeros)
-        zeros_hz.append(wz / (2 * math.pi))
+    got = _tail_wags_dog_zeros(vacuum)
+    for wz, near, _ in got:
+        assert near < 1e-9, (wz, near)
     # the zero moves with the thrust and the centre of mass along the burn
-    assert np.ptp(zeros_hz) > 0.05 * zeros_hz[0]
+    assert np.ptp([g[0] for g in got]) > 0.05 * got[0][0]
+    for wz, near, ratio in _tail_wags_dog_zeros(real):
+        assert near < ratio, (wz, near, ratio)
 
 
 def test_f1_rises_and_the_scheduled_flight_still_flies(designed, designed_margins):
