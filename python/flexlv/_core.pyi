@@ -35,6 +35,7 @@ __all__ = [
     "FLOQUET_MIN_TOL",
     "FlightPlant",
     "JointedBeam",
+    "ChannelChain",
     "LoopConfig",
     "LoopDefaults",
     "LoopEigen",
@@ -528,6 +529,27 @@ _ElasticArgs = tuple[
 ]
 
 @final
+class ChannelChain:
+    """The structural filters of one channel: roll-off, fixed notches, then the loop's notch."""
+
+    def __new__(
+        cls,
+        *,
+        rolloff_hz: float | None = None,
+        rolloff_damping: float = ...,
+        notches: Sequence[tuple[float, float]] = ...,
+        notch: bool = True,
+    ) -> ChannelChain: ...
+    @property
+    def rolloff_hz(self) -> float | None: ...
+    @property
+    def rolloff_damping(self) -> float: ...
+    @property
+    def notches(self) -> list[tuple[float, float]]: ...
+    @property
+    def notch(self) -> bool: ...
+
+@final
 class LoopConfig:
     """The loop configuration (SI), validated by the core on construction."""
 
@@ -560,6 +582,10 @@ class LoopConfig:
         estimator_highpass_hz: float | None = ...,
         observer_hz: float = ...,
         hold_level: float = ...,
+        notch_sections: Sequence[float] | None = None,
+        min_separation: float | None = None,
+        attitude_chain: ChannelChain | None = None,
+        rate_chain: ChannelChain | None = None,
     ) -> LoopConfig: ...
     @property
     def fs(self) -> float: ...
@@ -613,6 +639,14 @@ class LoopConfig:
     def observer_hz(self) -> float: ...
     @property
     def hold_level(self) -> float: ...
+    @property
+    def notch_sections(self) -> list[float] | None: ...
+    @property
+    def min_separation(self) -> float | None: ...
+    @property
+    def attitude_chain(self) -> ChannelChain | None: ...
+    @property
+    def rate_chain(self) -> ChannelChain | None: ...
 
 @final
 class LoopDefaults:
@@ -743,6 +777,8 @@ class LoopRun:
     def deflection(self) -> NDArray[np.float64]: ...
     @property
     def notch_frequency(self) -> NDArray[np.float64]: ...
+    @property
+    def notch_frequencies(self) -> NDArray[np.float64]: ...
     @property
     def residual(self) -> NDArray[np.float64]: ...
     @property

@@ -7,12 +7,13 @@ use flexlv_core::closed_loop::{
     analyse, default_forgetting, frequency_response, margins_batch_until,
     margins_sweep_given_until, margins_sweep_until, notch_target, open_loop, sample_count,
     simulate_until, vehicle_defaults, AdaptiveNotchConfig, Airframe, ElasticModel, Layout,
-    LoopConfig, MarginCriteria, NotchCentre, NotchMode, SweepPoint, VehicleSource,
+    ChannelChain, LoopConfig, MarginCriteria, NotchCentre, NotchMode, SweepPoint, VehicleSource,
     DEFAULT_CRITERIA, DEFAULT_LOOP, MAX_BATCH, MAX_SAMPLES,
 };
 use flexlv_core::pitch::{
     Actuator, ActuatorDynamics, Biquad, Controller, FlightCondition, RigidPitch,
 };
+use flexlv_core::notch::{default_band, NotchCascadeConfig};
 use flexlv_core::CoreError;
 use numpy::{
     Complex64, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, ToPyArray,
@@ -20,6 +21,63 @@ use numpy::{
 use pyo3::prelude::*;
 
 use crate::{CoreErrorPy, PyCoreResult};
+
+/// The structural filters of one channel (docs/theory.md Eq. 6.26): a roll-off (`rolloff_hz`
+/// None: none), fixed notches `[(f0, bandwidth), ...]` in Hz, then — if `notch` — the loop's
+/// notch (the configuration's `notch`). Their ranges are checked by the `LoopConfig` they go to.
+#[pyclass(name = "ChannelChain", module = "flexlv._core", frozen, get_all)]
+#[derive(Clone)]
+pub struct PyChannelChain {
+    rolloff_hz: Option<f64>,
+    rolloff_damping: f64,
+    notches: Vec<(f64, f64)>,
+    notch: bool,
+}
+
+#[pymethods]
+impl PyChannelChain {
+    #[new]
+    #[pyo3(signature = (*, rolloff_hz = None, rolloff_damping = DEFAULT_LOOP.rolloff_damping,
+        notches = Vec::new(), notch = true))]
+    fn new(
+        rolloff_hz: Option<f64>,
+        rolloff_damping: f64,
+        notches: Vec<(f64, f64)>,
+        notch: bool,
+    ) -> PyCoreResult<Self> {
+        flexlv_core::error::check_open(
+            "rolloff_damping",
+            rolloff_damping,
+            0.0,
+            10.0,
+            "0 < rolloff_damping < 10",
+        )?;
+        ChannelChain::new(None, &notches, notch)?;
+        Ok(Self {
+            rolloff_hz,
+            rolloff_damping,
+            notches,
+            notch,
+        })
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "ChannelChain(rolloff_hz={:?}, notches={:?}, notch={})",
+            self.rolloff_hz, self.notches, self.notch
+        )
+    }
+}
+
+impl PyChannelChain {
+    fn core(&self, fs: f64) -> Result<ChannelChain, CoreError> {
+        let rolloff = match self.rolloff_hz {
+            None => None,
+            Some(fc) => Some(Biquad::lowpass(fc, self.rolloff_damping, fs)?),
+        };
+        ChannelChain::new(rolloff, &self.notches, self.notch)
+    }
+}
 
 /// The loop configuration in SI units (see `flexlv.PitchLoop`). Built and validated once.
 #[pyclass(name = "LoopConfig", module = "flexlv._core", frozen)]
@@ -77,6 +135,14 @@ pub struct PyLoopConfig {
     observer_hz: f64,
     #[pyo3(get)]
     hold_level: f64,
+    #[pyo3(get)]
+    notch_sections: Option<Vec<f64>>,
+    #[pyo3(get)]
+    min_separation: Option<f64>,
+    #[pyo3(get)]
+    attitude_chain: Option<PyChannelChain>,
+    #[pyo3(get)]
+    rate_chain: Option<PyChannelChain>,
     core: LoopConfig,
 }
 
@@ -119,7 +185,8 @@ impl PyLoopConfig {
         notch_bandwidth = DEFAULT_LOOP.notch_bandwidth, forgetting = DEFAULT_LOOP.forgetting,
         f_min = None, f_max = None,
         estimator_highpass_hz = Some(DEFAULT_LOOP.estimator_highpass_hz),
-        observer_hz = DEFAULT_LOOP.observer_hz, hold_level = DEFAULT_LOOP.hold_level))]
+        observer_hz = DEFAULT_LOOP.observer_hz, hold_level = DEFAULT_LOOP.hold_level,
+        notch_sections = None, min_separation = None, attitude_chain = None, rate_chain = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         fs: f64,
@@ -148,7 +215,13 @@ impl PyLoopConfig {
         estimator_highpass_hz: Option<f64>,
         observer_hz: f64,
         hold_level: f64,
+        notch_sections: Option<Vec<f64>>,
+        min_separation: Option<f64>,
+        attitude_chain: Option<PyRef<'_, PyChannelChain>>,
+        rate_chain: Option<PyRef<'_, PyChannelChain>>,
     ) -> PyResult<Self> {
+        let attitude_chain = attitude_chain.map(|c| c.clone());
+        let rate_chain = rate_chain.map(|c| c.clone());
         let e = |err: CoreError| -> PyErr { CoreErrorPy(err).into() };
         if a.len() != 6 || b.len() != 2 {
             return Err(e(CoreError::InvalidInput {
@@ -185,9 +258,45 @@ impl PyLoopConfig {
             None => None,
             Some(fc) => Some(Biquad::lowpass(fc, rolloff_damping, fs).map_err(e)?),
         };
-        let notch_mode = match notch.as_deref() {
-            None => NotchMode::Off,
-            Some(kind) => {
+        let notch_mode = match (notch.as_deref(), &notch_sections) {
+            (None, None) => NotchMode::Off,
+            (None, Some(_)) | (Some("fixed"), Some(_)) => {
+                return Err(pyo3::exceptions::PyValueError::new_err(
+                    "notch_sections (the adaptive cascade's initial centres) need notch = 'adaptive'",
+                ))
+            }
+            (Some("adaptive"), Some(f0s)) => {
+                if notch_f0.is_some() {
+                    return Err(pyo3::exceptions::PyValueError::new_err(
+                        "give the adaptive cascade's centres as notch_sections or one centre as \
+                         notch_f0, not both",
+                    ));
+                }
+                if f0s.is_empty() || f0s.len() > flexlv_core::closed_loop::MAX_ADAPTIVE_SECTIONS {
+                    return Err(e(CoreError::InvalidParameter {
+                        name: "notch_sections",
+                        allowed: "1 to 4 initial centres (Hz) of the adaptive cascade",
+                        value: f0s.len() as f64,
+                    }));
+                }
+                // every section with the loop's settings; the band (given, or the cascade's
+                // default, Eq. 6.4.7) shared
+                let (lo, hi) = default_band(fs, f0s);
+                let mut sections = Vec::with_capacity(f0s.len());
+                for &f0 in f0s {
+                    let base = AdaptiveNotchConfig::new(fs, f0, notch_bandwidth);
+                    sections.push(AdaptiveNotchConfig {
+                        forgetting,
+                        f_min: f_min.unwrap_or(lo),
+                        f_max: f_max.unwrap_or(hi),
+                        hold_level,
+                        ..base
+                    });
+                }
+                let sep = min_separation.unwrap_or(notch_bandwidth);
+                NotchMode::Cascade(NotchCascadeConfig::from_sections(&sections, sep).map_err(e)?)
+            }
+            (Some(kind), None) => {
                 let f0 = notch_f0.ok_or_else(|| {
                     pyo3::exceptions::PyValueError::new_err(format!(
                         "notch = {kind:?} needs notch_f0 (Hz, 0 < notch_f0 < fs/2)"
@@ -210,10 +319,32 @@ impl PyLoopConfig {
                     }
                     other => {
                         return Err(pyo3::exceptions::PyValueError::new_err(format!(
-                        "notch = {other:?} is out of range; allowed: 'adaptive', 'fixed' or None"
-                    )))
+                            "notch = {other:?} is out of range; allowed: 'adaptive', 'fixed' or None"
+                        )))
                     }
                 }
+            }
+            (Some(other), Some(_)) => {
+                return Err(pyo3::exceptions::PyValueError::new_err(format!(
+                    "notch = {other:?} is out of range; allowed: 'adaptive', 'fixed' or None"
+                )))
+            }
+        };
+        let channels = match (&attitude_chain, &rate_chain) {
+            (None, None) => None,
+            (Some(a), Some(r)) => {
+                if rolloff_hz.is_some() {
+                    return Err(pyo3::exceptions::PyValueError::new_err(
+                        "with attitude_chain and rate_chain the roll-off belongs to each chain \
+                         (rolloff_hz must be None)",
+                    ));
+                }
+                Some([a.core(fs).map_err(e)?, r.core(fs).map_err(e)?])
+            }
+            _ => {
+                return Err(pyo3::exceptions::PyTypeError::new_err(
+                    "attitude_chain and rate_chain go together (a ChannelChain each), or neither",
+                ))
             }
         };
         let estimator_prefilter = match estimator_highpass_hz {
@@ -229,6 +360,7 @@ impl PyLoopConfig {
             rolloff,
             notch: notch_mode,
             estimator_prefilter,
+            channels,
             observer_hz,
             delay_samples,
             divergence_bound,
@@ -262,6 +394,10 @@ impl PyLoopConfig {
             estimator_highpass_hz,
             observer_hz,
             hold_level,
+            notch_sections,
+            min_separation,
+            attitude_chain,
+            rate_chain,
             core,
         })
     }
@@ -610,6 +746,8 @@ pub struct PyLoopRun {
     rate_t: Py<PyArray1<f64>>,
     deflection: Py<PyArray1<f64>>,
     notch_frequency: Py<PyArray1<f64>>,
+    /// the centre of every notch section [Hz], one row per sample (0 columns without notch)
+    notch_frequencies: Py<PyArray2<f64>>,
     residual: Py<PyArray1<f64>>,
     diverged_at: Option<f64>,
 }
@@ -639,6 +777,7 @@ fn loop_simulate<'py>(
         simulate_until(cfg, af, t_end, &reference, init.as_deref(), cancel)
     })?;
     let arr = |v: Vec<f64>| PyArray1::from_vec(py, v).unbind();
+    let n = resp.time.len();
     Ok(PyLoopRun {
         time: arr(resp.time),
         delta: arr(resp.delta),
@@ -649,6 +788,15 @@ fn loop_simulate<'py>(
         rate_t: arr(resp.rate_t),
         deflection: arr(resp.deflection),
         notch_frequency: arr(resp.notch_frequency),
+        notch_frequencies: numpy::ndarray::Array2::from_shape_vec(
+            (n, resp.sections),
+            resp.notch_frequencies,
+        )
+        .map_err(|_| {
+            pyo3::exceptions::PyRuntimeError::new_err("notch_frequencies: inconsistent length")
+        })?
+        .to_pyarray(py)
+        .unbind(),
         residual: arr(resp.residual),
         diverged_at: resp.diverged_at,
     })
@@ -1069,6 +1217,7 @@ fn lowpass_coefficients(
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyLoopConfig>()?;
+    m.add_class::<PyChannelChain>()?;
     m.add_class::<PyLoopDefaults>()?;
     m.add_class::<PyMarginCriteria>()?;
     m.add_class::<PyLoopRun>()?;

@@ -33,9 +33,12 @@ from flexlv.control.parts import (
     FROM_VEHICLE,
     LOOP_DEFAULTS,
     Actuator,
+    AdaptiveCascade,
     BandwidthDesign,
+    ChannelFilters,
     Estimator,
     FilterChain,
+    FixedNotch,
     FromVehicle,
     Imu,
     Notch,
@@ -181,8 +184,10 @@ class PitchLoop:
         The attitude and rate sensor (station default: the vehicle's ``x_imu``).
     effector : TailForce
         The control force ``k·δ`` (station default: the vehicle's ``x_force``).
-    filters : FilterChain
-        Roll-off and notch (with the adaptive notch's estimator settings).
+    filters : FilterChain or ChannelFilters
+        Roll-off, the loop's notch (with the adaptive notch's estimator settings), fixed notches
+        and an optional adaptive cascade (:class:`FilterChain`, the same chain on both channels),
+        or one chain per channel (:class:`ChannelFilters`; docs/theory.md Eq. 6.26-6.28).
     fs : float
         Control rate [Hz] (default: from the vehicle's first bending mode, the core's rule).
     rigid : RigidPitch or None
@@ -227,7 +232,7 @@ class PitchLoop:
         actuator: Actuator | SecondOrderActuator = _ACTUATOR,
         sensor: Imu = _IMU,
         effector: TailForce = _TAIL_FORCE,
-        filters: FilterChain = _FILTERS,
+        filters: FilterChain | ChannelFilters = _FILTERS,
         fs: float | FromVehicle = FROM_VEHICLE,
         rigid: RigidPitch | None = None,
         n_modes: int = LOOP_DEFAULTS.n_modes,
@@ -278,7 +283,7 @@ class PitchLoop:
         self.actuator = check_part("actuator", actuator, (Actuator, SecondOrderActuator))
         check_part("sensor", sensor, (Imu,))
         check_part("effector", effector, (TailForce,))
-        check_part("filters", filters, (FilterChain,))
+        check_part("filters", filters, (FilterChain, ChannelFilters))
         self.n_modes = integer("n_modes", n_modes, 1, _core.MAX_MODES)
         self.damping = _damping(damping, self.n_modes)
         self.divergence_bound = real(
@@ -377,35 +382,71 @@ class PitchLoop:
         else:
             self.bandwidth = self.bandwidth_damping = None
             self.controller = design
-        # the filters, with the estimator defaults that follow the vehicle
-        est = filters.notch.estimator
-        est = Estimator(
-            band_low=vd.estimator_band_low if est.band_low is FROM_VEHICLE else est.band_low,
-            band_high=vd.estimator_band_high if est.band_high is FROM_VEHICLE else est.band_high,
-            highpass=vd.estimator_highpass_hz if est.highpass is FROM_VEHICLE else est.highpass,
-            observer=est.observer,
-            hold_level=est.hold_level,
-        )
-        n = filters.notch
-        ro = filters.rolloff
-        if ro is not None and ro.frequency is FROM_VEHICLE:
-            ro = Rolloff(vd.rolloff_hz, ro.damping)
+        # the filters, with the defaults that follow the vehicle
+        self._per_channel = isinstance(filters, ChannelFilters) or bool(filters.notches)
+        channels = filters if isinstance(filters, ChannelFilters) else ChannelFilters(filters, filters)
+        resolved = (self._resolve_chain(channels.attitude, vd), self._resolve_chain(channels.rate, vd))
+        #: the filters of each channel, every default resolved
+        self.channel_filters = ChannelFilters(*resolved)
+        shared = self.channel_filters.shared
+        #: the chain whose notch and cascade the loop uses (the attitude chain unless it has no notch)
         self.filters = FilterChain(
-            rolloff=ro,
-            notch=Notch(
-                vd.notch_bandwidth if n.bandwidth is FROM_VEHICLE else n.bandwidth,
-                n.f0,
-                _core.loop_default_forgetting(float(est.band_low), self.fs)  # type: ignore[arg-type]
-                if n.forgetting is FROM_VEHICLE
-                else n.forgetting,
-                n.start_factor,
-                est,
-            ),
+            rolloff=shared.rolloff,
+            notch=shared.notch if shared.notch is not None else self._resolve_chain(FilterChain(), vd).notch,
+            notches=shared.notches,
+            adaptive=shared.adaptive,
         )
         # ranges: the core validates the whole configuration once, naming the parameter
         self._config(None, None)
         probe = self.notch_f0 if self.notch_f0 is not None else self.fs / 4
         self._config("adaptive", probe)
+
+    def _resolve_chain(self, chain: FilterChain, vd) -> FilterChain:
+        """``chain`` with every :data:`FROM_VEHICLE` default resolved (docs/theory.md §6.7)."""
+
+        def estimator(est: Estimator) -> Estimator:
+            return Estimator(
+                band_low=vd.estimator_band_low if est.band_low is FROM_VEHICLE else est.band_low,
+                band_high=vd.estimator_band_high if est.band_high is FROM_VEHICLE else est.band_high,
+                highpass=vd.estimator_highpass_hz if est.highpass is FROM_VEHICLE else est.highpass,
+                observer=est.observer,
+                hold_level=est.hold_level,
+            )
+
+        def forgetting(value, est: Estimator) -> float:
+            if value is FROM_VEHICLE:
+                return _core.loop_default_forgetting(float(est.band_low), self.fs)  # type: ignore[arg-type]
+            return value
+
+        width = vd.notch_bandwidth
+        notch = None
+        if chain.notch is not None:
+            n = chain.notch
+            est = estimator(n.estimator)
+            notch = Notch(
+                width if n.bandwidth is FROM_VEHICLE else n.bandwidth,
+                n.f0,
+                forgetting(n.forgetting, est),
+                n.start_factor,
+                est,
+            )
+        ro = chain.rolloff
+        if ro is not None and ro.frequency is FROM_VEHICLE:
+            ro = Rolloff(vd.rolloff_hz, ro.damping)
+        notches = tuple(
+            FixedNotch(f.f0, width if f.bandwidth is FROM_VEHICLE else f.bandwidth) for f in chain.notches
+        )
+        cascade = chain.adaptive
+        if cascade is not None:
+            est = estimator(cascade.estimator)
+            cascade = AdaptiveCascade(
+                cascade.f0,
+                width if cascade.bandwidth is FROM_VEHICLE else cascade.bandwidth,
+                cascade.min_separation,
+                forgetting(cascade.forgetting, est),
+                est,
+            )
+        return FilterChain(rolloff=ro, notch=notch, notches=notches, adaptive=cascade)
 
     # ------------------------------------------------------------ flat settings
     @property
@@ -677,7 +718,18 @@ class PitchLoop:
         af = self.airframe(p0, elastic)
         centre = start = None
         plain = self._config(None, None)
-        if notch is not None:
+        cascade = self.filters.adaptive if notch == "adaptive" else None
+        if cascade is not None:
+            # the cascade starts at its own centres; the analysis freezes them there (the first
+            # at notch_frequency if given)
+            if notch_start is not None:
+                raise ValueError(
+                    f"{start_name}: the adaptive cascade starts at its own centres "
+                    f"(AdaptiveCascade.f0 = {list(cascade.f0)} Hz); allowed: {start_name}=None"
+                )
+            centre = notch_frequency if notch_frequency is not None else cascade.f0[0]
+            start = cascade.f0[0]
+        elif notch is not None:
             target = None
             if notch_frequency is None or notch_start is None:
                 if self.notch_f0 is not None:
@@ -696,7 +748,7 @@ class PitchLoop:
                 factor = self.filters.notch.start_factor if notch == "adaptive" else 1.0
                 start = min(target * factor, 0.45 * self.fs)  # type: ignore[operator]
         cfg = self._config(notch, start, "notch_f0" if notch_start is None else start_name)
-        if centre is not None:
+        if centre is not None and cascade is None:
             self._config(notch, centre, "notch_frequency")  # the centre's range, under its name
         point = OperatingPoint(
             thrust=p0,
@@ -782,20 +834,26 @@ class PitchLoop:
             divergence_bound=self.divergence_bound,
             **self.actuator.core_fields(),
         )
-        if notch is not None:
-            f0 = float(notch_f0)  # type: ignore[arg-type]
-            est = self.filters.notch.estimator
+        if self._per_channel:
+            kw.update(rolloff_hz=None, **self._chains())
+        cascade = self.filters.adaptive if notch == "adaptive" else None
+        if cascade is not None:
+            est = cascade.estimator
             kw.update(
-                notch=notch,
-                notch_f0=f0,
-                notch_bandwidth=self.notch_bandwidth,
-                forgetting=self.forgetting,
-                f_min=min(est.band_low, f0),  # type: ignore[type-var]
-                f_max=max(min(est.band_high, 0.45 * self.fs), f0),  # type: ignore[type-var]
+                notch="adaptive",
+                notch_sections=list(cascade.f0),
+                min_separation=cascade.min_separation,
+                notch_bandwidth=cascade.bandwidth,
+                forgetting=cascade.forgetting,
+                f_min=min(est.band_low, *cascade.f0),  # type: ignore[type-var]
+                f_max=max(min(est.band_high, 0.45 * self.fs), *cascade.f0),  # type: ignore[type-var, arg-type]
                 estimator_highpass_hz=est.highpass,
                 observer_hz=est.observer,
                 hold_level=est.hold_level,
             )
+        elif notch is not None:
+            f0 = float(notch_f0)  # type: ignore[arg-type]
+            est = self.filters.notch.estimator  # type: ignore[union-attr]
         try:
             return _core.LoopConfig(**kw)
         except ValueError as exc:
@@ -807,6 +865,21 @@ class PitchLoop:
                 # the forgetting range follows the notch centre (one period of f0 of memory)
                 raise ValueError(f"{f0_name} = {f0:.6g} Hz: {msg}") from None
             raise
+
+    def _chains(self) -> dict[str, Any]:
+        """The core's chains of the two channels (docs/theory.md Eq. 6.26)."""
+
+        def one(chain: FilterChain):
+            ro = chain.rolloff
+            return _core.ChannelChain(
+                rolloff_hz=None if ro is None else float(ro.frequency),  # type: ignore[arg-type]
+                rolloff_damping=LOOP_DEFAULTS.rolloff_damping if ro is None else ro.damping,
+                notches=[(n.f0, float(n.bandwidth)) for n in chain.notches],  # type: ignore[arg-type]
+                notch=chain.notch is not None,
+            )
+
+        ch = self.channel_filters
+        return dict(attitude_chain=one(ch.attitude), rate_chain=one(ch.rate))
 
     def config(self, notch: str | None = None, notch_f0: float | None = None):
         """The typed core configuration (``flexlv._core.LoopConfig``) with the given notch."""

@@ -39,6 +39,19 @@ class PlantGuard:
         return False
 
 
+def _filter_states(cfg: _core.LoopConfig) -> tuple[int, int]:
+    """The filter states of the attitude and the rate channel in the sampled loop: two per
+    section of each channel's chain (docs/theory.md Eq. 6.26)."""
+    sections = len(cfg.notch_sections) if cfg.notch_sections else int(cfg.notch is not None)
+    if cfg.attitude_chain is None or cfg.rate_chain is None:
+        n = 2 * (int(cfg.rolloff_hz is not None) + sections)
+        return n, n
+    return tuple(  # type: ignore[return-value]
+        2 * (int(c.rolloff_hz is not None) + len(c.notches) + (sections if c.notch else 0))
+        for c in (cfg.attitude_chain, cfg.rate_chain)
+    )
+
+
 @dataclass(frozen=True, eq=False)
 class OperatingPoint:
     """The loop frozen at one thrust.
@@ -135,6 +148,7 @@ class OperatingPoint:
             deflection_limit=self.deflection_limit,
             rate_limit=self.rate_limit,
             bending_frequency=self.bending_frequency,
+            notch_frequencies=None if self.notch is None else readonly(out.notch_frequencies),
         )
 
     # ------------------------------------------------------- linear analysis
@@ -177,9 +191,9 @@ class OperatingPoint:
         else:
             names += [f"x{i + 1}" for i in range(self.airframe.n_states)]
         has_int = self.config.ki != 0
-        n_filter = (np.asarray(ol.a).shape[0] - n_plant - int(has_int) - self.config.delay_samples) // 2
-        names += [f"filter_theta{i + 1}" for i in range(n_filter)]
-        names += [f"filter_rate{i + 1}" for i in range(n_filter)]
+        n_theta, n_rate = _filter_states(self.config)
+        names += [f"filter_theta{i + 1}" for i in range(n_theta)]
+        names += [f"filter_rate{i + 1}" for i in range(n_rate)]
         if has_int:
             names.append("integral")
         if self.config.delay_samples:

@@ -9,8 +9,9 @@
   deflection limits;
 * sensor: :class:`Imu` (attitude and rate at one station);
 * effector: :class:`TailForce` (the paper's transverse force ``F0 = k·δ``);
-* filters: :class:`FilterChain` of a :class:`Rolloff` and a :class:`Notch` (with the settings of
-  its :class:`Estimator`).
+* filters: :class:`FilterChain` of a :class:`Rolloff`, the loop's :class:`Notch` (with the
+  settings of its :class:`Estimator`), any number of :class:`FixedNotch` and an optional
+  :class:`AdaptiveCascade`; or :class:`ChannelFilters`, one chain per channel (attitude, rate).
 
 Every default is the core's (``flexlv._core.loop_defaults()``, written once). A default that
 follows the vehicle is the marker :data:`FROM_VEHICLE`, resolved by the loop from the vehicle's
@@ -23,7 +24,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from flexlv import _core
+from flexlv import _core, _validate
 from flexlv.control._params import integer, real
 
 __all__ = [
@@ -38,13 +39,22 @@ __all__ = [
     "Rolloff",
     "Estimator",
     "Notch",
+    "FixedNotch",
+    "AdaptiveCascade",
     "FilterChain",
+    "ChannelFilters",
+    "MAX_FIXED_NOTCHES",
+    "MAX_ADAPTIVE_SECTIONS",
     "LOOP_DEFAULTS",
 ]
 
 #: The core's defaults of the loop (one source).
 LOOP_DEFAULTS = _core.loop_defaults()
 _D = LOOP_DEFAULTS
+#: Most fixed notches of one channel's chain, and most sections of the adaptive cascade (the
+#: core's fixed-size bounds).
+MAX_FIXED_NOTCHES = 8
+MAX_ADAPTIVE_SECTIONS = 4
 
 
 class FromVehicle:
@@ -71,6 +81,10 @@ FROM_VEHICLE = FromVehicle()
 
 def _real_or_vehicle(name: str, value, **kw):
     return value if value is FROM_VEHICLE else real(name, value, **kw)
+
+
+def _vreal_or_vehicle(name: str, value, **kw):
+    return value if value is FROM_VEHICLE else _validate.real(name, value, **kw)
 
 
 def _set(obj, name: str, value) -> None:
@@ -413,18 +427,165 @@ class Notch:
 
 
 @dataclass(frozen=True)
-class FilterChain:
-    """The structural filters of the feedback path, in order: the :class:`Rolloff` (None: none)
-    then the :class:`Notch`."""
+class FixedNotch:
+    """A fixed notch of a channel's chain (docs/theory.md Eq. 6.26), in series with the roll-off
+    and the loop's notch: centre ``f0`` [Hz], −3 dB width ``bandwidth`` [Hz] (default
+    :data:`FROM_VEHICLE`: ``min(8 Hz, 0.3·f₁)``, Eq. 6.24). Equal to
+    ``scipy.signal.iirnotch(f0, f0/bandwidth, fs)``."""
 
-    rolloff: Rolloff | None = field(default_factory=Rolloff)
-    notch: Notch = field(default_factory=Notch)
+    f0: float
+    bandwidth: float | FromVehicle = FROM_VEHICLE
 
     def __post_init__(self):
-        if self.rolloff is not None and not isinstance(self.rolloff, Rolloff):
-            raise TypeError(f"rolloff must be a Rolloff or None, got {type(self.rolloff).__name__}")
-        if not isinstance(self.notch, Notch):
-            raise TypeError(f"notch must be a Notch, got {type(self.notch).__name__}")
+        _set(self, "f0",_validate.real("FixedNotch.f0", self.f0, lo=0.0, open_lo=True, allowed="0 < f0 < fs/2 Hz"))
+        _set(
+            self,
+            "bandwidth",
+            _vreal_or_vehicle(
+                "FixedNotch.bandwidth",
+                self.bandwidth,
+                lo=0.0,
+                open_lo=True,
+                allowed="0 < bandwidth < fs/2 Hz",
+            ),
+        )
+
+
+@dataclass(frozen=True)
+class AdaptiveCascade:
+    """The loop's adaptive notch as a cascade of ``len(f0)`` sections (1 to
+    :data:`MAX_ADAPTIVE_SECTIONS`), each tracking its own bending mode (docs/theory.md §6.4.2,
+    Eq. 6.27): initial centres ``f0`` [Hz], −3 dB width ``bandwidth`` of every section (default
+    :data:`FROM_VEHICLE`, Eq. 6.24), minimum separation of the centres ``min_separation`` [Hz]
+    (None: the width, Eq. 6.4.7), FRLS ``forgetting`` (default :data:`FROM_VEHICLE`, Eq. 6.25)
+    and the :class:`Estimator` (band, input high-pass, observer; its band defaults follow the
+    vehicle). One estimator drives every section; it replaces the single adaptive notch of
+    :class:`Notch` when the loop runs with ``notch="adaptive"``, and the linear analysis freezes
+    every section at its initial centre."""
+
+    f0: tuple[float, ...]
+    bandwidth: float | FromVehicle = FROM_VEHICLE
+    min_separation: float | None = None
+    forgetting: float | FromVehicle = FROM_VEHICLE
+    estimator: Estimator = field(default_factory=Estimator)
+
+    def __post_init__(self):
+        if isinstance(self.f0, (str, bytes)) or not hasattr(self.f0, "__iter__"):
+            raise TypeError(
+                f"AdaptiveCascade.f0 must be a sequence of 1 to {MAX_ADAPTIVE_SECTIONS} centres (Hz), "
+                f"got {type(self.f0).__name__} {self.f0!r}"
+            )
+        f0 = tuple(
+           _validate.real(f"AdaptiveCascade.f0[{i}]", v, lo=0.0, open_lo=True, allowed="0 < f0 < fs/2 Hz")
+            for i, v in enumerate(self.f0)
+        )
+        if not 1 <= len(f0) <= MAX_ADAPTIVE_SECTIONS:
+            raise ValueError(
+                f"AdaptiveCascade.f0 has {len(f0)} centres, out of range; allowed: 1 to "
+                f"{MAX_ADAPTIVE_SECTIONS} sections"
+            )
+        _set(self, "f0", f0)
+        _set(
+            self,
+            "bandwidth",
+            _vreal_or_vehicle(
+                "AdaptiveCascade.bandwidth",
+                self.bandwidth,
+                lo=0.0,
+                open_lo=True,
+                allowed="0 < bandwidth < fs/2 Hz",
+            ),
+        )
+        if self.min_separation is not None:
+            _set(
+                self,
+                "min_separation",
+               _validate.real(
+                    "AdaptiveCascade.min_separation",
+                    self.min_separation,
+                    lo=0.0,
+                    allowed="0 <= min_separation < fs/2 Hz, or None",
+                ),
+            )
+        _set(
+            self,
+            "forgetting",
+            _vreal_or_vehicle(
+                "AdaptiveCascade.forgetting",
+                self.forgetting,
+                lo=0.0,
+                hi=1.0,
+                open_lo=True,
+                open_hi=True,
+                allowed="0 < forgetting < 1",
+            ),
+        )
+        check_part("AdaptiveCascade.estimator", self.estimator, (Estimator,))
+
+
+@dataclass(frozen=True)
+class FilterChain:
+    """The structural filters of a feedback channel, in order (docs/theory.md Eq. 6.26): the
+    :class:`Rolloff` (None: none), the fixed notches ``notches`` (:class:`FixedNotch`, at most
+    :data:`MAX_FIXED_NOTCHES`), then the loop's notch — the :class:`Notch` chosen per call
+    (``notch="adaptive"``, ``"fixed"`` or None), or with ``adaptive`` an :class:`AdaptiveCascade`
+    in place of the single adaptive notch. ``notch=None``: this channel never takes the loop's
+    notch (only in a :class:`ChannelFilters`). Handed to :class:`flexlv.PitchLoop` as
+    ``filters=`` it is the chain of both channels."""
+
+    rolloff: Rolloff | None = field(default_factory=Rolloff)
+    notch: Notch | None = field(default_factory=Notch)
+    notches: tuple[FixedNotch, ...] = ()
+    adaptive: AdaptiveCascade | None = None
+
+    def __post_init__(self):
+        check_part("FilterChain.rolloff", self.rolloff, (Rolloff,), allow_none=True)
+        check_part("FilterChain.notch", self.notch, (Notch,), allow_none=True)
+        if isinstance(self.notches, (str, bytes, FixedNotch)) or not hasattr(self.notches, "__iter__"):
+            raise TypeError(
+                f"FilterChain.notches must be a sequence of FixedNotch, got {type(self.notches).__name__}"
+            )
+        notches = tuple(self.notches)
+        for i, n in enumerate(notches):
+            check_part(f"FilterChain.notches[{i}]", n, (FixedNotch,))
+        if len(notches) > MAX_FIXED_NOTCHES:
+            raise ValueError(
+                f"FilterChain.notches has {len(notches)} notches, out of range; allowed: at most "
+                f"{MAX_FIXED_NOTCHES} per channel"
+            )
+        _set(self, "notches", notches)
+        check_part("FilterChain.adaptive", self.adaptive, (AdaptiveCascade,), allow_none=True)
+        if self.adaptive is not None and self.notch is None:
+            raise ValueError(
+                "FilterChain.adaptive needs the channel to take the loop's notch (notch = a Notch, not None)"
+            )
+
+
+@dataclass(frozen=True)
+class ChannelFilters:
+    """One :class:`FilterChain` per feedback channel: ``attitude`` (θT) and ``rate`` (θ̇T)
+    (docs/theory.md Eq. 6.26–6.28). The loop's notch (one estimator) is shared: the chains that
+    take it (``notch`` not None) must give the same :class:`Notch` and the same ``adaptive``
+    cascade (or None)."""
+
+    attitude: FilterChain = field(default_factory=FilterChain)
+    rate: FilterChain = field(default_factory=FilterChain)
+
+    def __post_init__(self):
+        check_part("ChannelFilters.attitude", self.attitude, (FilterChain,))
+        check_part("ChannelFilters.rate", self.rate, (FilterChain,))
+        a, r = self.attitude, self.rate
+        if a.notch is not None and r.notch is not None and (a.notch != r.notch or a.adaptive != r.adaptive):
+            raise ValueError(
+                "ChannelFilters: the attitude and rate chains share the loop's notch (one estimator); "
+                "give both the same Notch and adaptive cascade, or notch=None on one of them"
+            )
+
+    @property
+    def shared(self) -> FilterChain:
+        """The chain whose :class:`Notch` and cascade the loop's notch uses (the attitude chain's,
+        else the rate chain's)."""
+        return self.attitude if self.attitude.notch is not None or self.rate.notch is None else self.rate
 
 
 def check_part(name: str, value, types: tuple, allow_none: bool = False):

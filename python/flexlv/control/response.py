@@ -60,6 +60,10 @@ class LoopResponse:
         Bending deflection at the IMU, m.
     notch_frequency : ndarray or None
         Notch centre in use (the FRLS estimate for the adaptive notch), Hz; None without a notch.
+        With an adaptive cascade: its first section's.
+    notch_frequencies : ndarray or None
+        The centre of every notch section, Hz, shape ``(time, section)`` (one column for one
+        notch, K for a cascade of K sections); None without a notch.
     residual : ndarray or None
         The estimator's input (sensed pitch minus the onboard rigid prediction), rad; None unless
         the notch is adaptive.
@@ -93,10 +97,15 @@ class LoopResponse:
     deflection_limit: float
     rate_limit: float
     bending_frequency: float | None
+    notch_frequencies: np.ndarray | None = None
 
     @property
     def frequency(self) -> np.ndarray | None:
-        """The notch centre in use, Hz: the same array as :attr:`notch_frequency`."""
+        """The notch centre in use, Hz: :attr:`notch_frequency` for one notch, the array
+        :attr:`notch_frequencies` (time × section) for a cascade of several sections."""
+        f = self.notch_frequencies
+        if f is not None and f.ndim == 2 and f.shape[1] > 1:
+            return f
         return self.notch_frequency
 
     @property

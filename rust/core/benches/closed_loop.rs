@@ -47,6 +47,7 @@ fn setup() -> (LoopConfig, ElasticModel) {
             f_max: 400.0,
             ..AdaptiveNotchConfig::new(fs, 57.0, 8.0)
         }),
+        channels: None,
         estimator_prefilter: Some(
             Biquad::highpass(20.0, std::f64::consts::FRAC_1_SQRT_2, fs).unwrap(),
         ),

@@ -67,6 +67,7 @@ fn config(notch: NotchMode, rate: f64, defl: f64) -> LoopConfig {
         force_per_rad: 2.0e5,
         rolloff: Some(Biquad::lowpass(50.0, std::f64::consts::FRAC_1_SQRT_2, FS).unwrap()),
         notch,
+        channels: None,
         estimator_prefilter: Some(
             Biquad::highpass(20.0, std::f64::consts::FRAC_1_SQRT_2, FS).unwrap(),
         ),

@@ -149,6 +149,7 @@ impl LoopSettings {
             force_per_rad: self.force_per_rad,
             rolloff,
             notch,
+            channels: None,
             estimator_prefilter,
             observer_hz: self.observer_hz,
             delay_samples: self.delay_samples,

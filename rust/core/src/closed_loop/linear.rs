@@ -3,8 +3,9 @@
 //! The loop is linear while the actuator is inside its limits, and the adaptive notch is a fixed
 //! notch once its estimate has settled. The closed-loop state is
 //! `ξ = [x (plant, exact ZOH), filter states of θT, filter states of θ̇T, ∫e (if ki > 0),
-//! δcmd(n−1) (if delay)]`, the filters being the roll-off biquad followed by the notch, both in
-//! the transposed direct form II of the simulation. One sample of the loop is `ξ⁺ = A_cl·ξ`, so
+//! δcmd(n−1) (if delay)]`, the filters of each channel being its chain (the roll-off, the fixed
+//! notches and the loop's notch sections, docs/theory.md Eq. 6.26), all in the transposed direct
+//! form II of the simulation. One sample of the loop is `ξ⁺ = A_cl·ξ`, so
 //! the loop is stable iff every eigenvalue z of A_cl lies inside the unit circle. Each z maps to
 //! the continuous-time growth rate `σ = fs·ln|z|` [1/s] and frequency `f = fs·arg z/(2π)` [Hz]
 //! (aliased into [0, fs/2]).
@@ -54,9 +55,9 @@ impl LinearAnalysis {
     }
 }
 
-/// The discrete closed-loop matrix and its eigenvalues. For [`NotchMode::Adaptive`] the notch is
-/// fixed at `notch_frequency` (Hz; default: the configuration's initial f0) with the configured
-/// width; for [`NotchMode::Fixed`] `notch_frequency` overrides f0 if given.
+/// The discrete closed-loop matrix and its eigenvalues. An adaptive notch or cascade is frozen at
+/// its initial centres, `notch_frequency` (Hz) replacing the first section's (for a fixed notch:
+/// its f0), each with its configured width (see [`super::open_loop`]).
 pub fn analyse(
     cfg: &LoopConfig,
     airframe: &Airframe,

@@ -35,7 +35,7 @@ mod sim;
 mod sweep;
 
 pub use crate::notch::AdaptiveNotchConfig;
-pub use config::{LoopConfig, NotchMode};
+pub use config::{ChannelChain, LoopConfig, NotchMode, MAX_ADAPTIVE_SECTIONS, MAX_FIXED_NOTCHES};
 pub use defaults::{
     default_forgetting, vehicle_defaults, LoopDefaults, VehicleDefaults, DEFAULT_LOOP,
     FS_PER_FIRST_MODE, MAX_BATCH, MAX_SAMPLES,

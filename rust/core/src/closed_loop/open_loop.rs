@@ -1,7 +1,8 @@
 //! The sampled loop broken at the actuator command, and its frequency response.
 //!
 //! The state is the closed-loop state of [`super::analyse`]
-//! `ξ = [x (plant), filter states of θT, filter states of θ̇T, ∫e (if ki > 0), δcmd(n−1) (if delay)]`.
+//! `ξ = [x (plant), filter states of θT, filter states of θ̇T, ∫e (if ki > 0), δcmd(n−1) (if delay)]`,
+//! each channel's filters its own chain (docs/theory.md Eq. 6.26, 6.28).
 //! The input `u` is the command entering the computational delay (or, without delay, the held
 //! actuator command); the output is the controller's command with the sign of a negative-feedback
 //! loop, `y = −(kp·zθ + kd·zq + ki·∫e)`, so that closing the loop with `u = −y` (negative unit
@@ -20,10 +21,9 @@
 
 use nalgebra::{Complex, DMatrix, DVector};
 
-use super::config::{LoopConfig, NotchMode};
+use super::config::LoopConfig;
 use super::plant::{Airframe, ContinuousPlant, Layout};
-use crate::error::{CoreError, CoreResult};
-use crate::notch::NotchCoefficients;
+use crate::error::CoreResult;
 use crate::pitch::Biquad;
 
 /// A SISO discrete state space (row-major A).
@@ -213,9 +213,9 @@ impl FrequencyResponse {
 }
 
 /// The discrete open loop of `cfg` around `airframe` (see [`Airframe`]), broken at the
-/// actuator command. For [`NotchMode::Adaptive`] the notch is frozen at `notch_frequency` (Hz;
-/// default: the configuration's initial f0) with the configured width; for [`NotchMode::Fixed`]
-/// `notch_frequency` overrides f0 if given.
+/// actuator command. Every section of every channel's chain is in it (docs/theory.md Eq. 6.26):
+/// an adaptive notch or cascade frozen at its initial centres, `notch_frequency` (Hz) replacing
+/// the first one's (for a fixed notch: its f0), each with its configured width.
 pub fn open_loop(
     cfg: &LoopConfig,
     airframe: &Airframe,
@@ -226,42 +226,32 @@ pub fn open_loop(
     let p = ContinuousPlant::new(&cfg.actuator, airframe)?;
     let step = p.zoh(period)?;
     let np = step.n;
-    let mut chain = Siso::identity();
-    if let Some(f) = &cfg.rolloff {
-        chain = chain.then(&Siso::biquad(f));
-    }
-    let notch = match cfg.notch {
-        NotchMode::Off => None,
-        NotchMode::Fixed { f0, bandwidth } => Some((notch_frequency.unwrap_or(f0), bandwidth)),
-        NotchMode::Adaptive(a) => Some((notch_frequency.unwrap_or(a.f0), a.bandwidth)),
+    // each channel's chain as one state space (Eq. 6.26): the product of its sections
+    let [bt, bq] = cfg.channel_biquads(notch_frequency)?;
+    let series = |bqs: &[Biquad]| {
+        bqs.iter()
+            .fold(Siso::identity(), |c, f| c.then(&Siso::biquad(f)))
     };
-    if let Some((f0, bw)) = notch {
-        if !f0.is_finite() {
-            return Err(CoreError::InvalidParameter {
-                name: "notch_frequency",
-                allowed: "finite, 0 < notch_frequency < fs/2",
-                value: f0,
-            });
-        }
-        let c = NotchCoefficients::new(f0, bw, cfg.fs)?;
-        chain = chain.then(&Siso::biquad(&Biquad::from_ba(c.b(), c.a())));
-    }
-    let nf = chain.n;
+    let chains = [series(&bt), series(&bq)];
+    let (nt, nq) = (chains[0].n, chains[1].n);
     let g = cfg.controller;
     let has_int = g.ki != 0.0;
-    let i_int = np + 2 * nf;
+    let i_int = np + nt + nq;
     let i_del = i_int + usize::from(has_int);
     let dim = i_del + cfg.delay_samples;
     let mut a = vec![0.0; dim * dim];
     let mut b = vec![0.0; dim];
     // controller command u(n) = kp·zθ + kd·zq + ki·I as a row over ξ; z = C s + D y, y = c·x
+    let (ct, cq) = (&chains[0], &chains[1]);
     let mut urow = vec![0.0; dim];
     for j in 0..np {
-        urow[j] = chain.d * (g.kp * p.c_theta[j] + g.kd * p.c_rate[j]);
+        urow[j] = g.kp * ct.d * p.c_theta[j] + g.kd * cq.d * p.c_rate[j];
     }
-    for j in 0..nf {
-        urow[np + j] = g.kp * chain.c[j];
-        urow[np + nf + j] = g.kd * chain.c[j];
+    for j in 0..nt {
+        urow[np + j] = g.kp * ct.c[j];
+    }
+    for j in 0..nq {
+        urow[np + nt + j] = g.kd * cq.c[j];
     }
     if has_int {
         urow[i_int] = g.ki;
@@ -281,8 +271,8 @@ pub fn open_loop(
         b[..np].copy_from_slice(&step.gamma);
     }
     // filter chains: s⁺ = A s + B·(c·x)
-    for (ch, cvec) in [(0usize, &p.c_theta), (1usize, &p.c_rate)] {
-        let off = np + ch * nf;
+    for (off, chain, cvec) in [(np, ct, &p.c_theta), (np + nt, cq, &p.c_rate)] {
+        let nf = chain.n;
         for i in 0..nf {
             for j in 0..nf {
                 a[(off + i) * dim + off + j] = chain.a[i * nf + j];
@@ -297,10 +287,10 @@ pub fn open_loop(
         let r = i_int * dim;
         a[r + i_int] = 1.0;
         for j in 0..np {
-            a[r + j] += period * chain.d * p.c_theta[j];
+            a[r + j] += period * ct.d * p.c_theta[j];
         }
-        for j in 0..nf {
-            a[r + np + j] += period * chain.c[j];
+        for j in 0..nt {
+            a[r + np + j] += period * ct.c[j];
         }
     }
     Ok(OpenLoop {
@@ -317,9 +307,10 @@ pub fn open_loop(
 /// The same `L(e^{jωT})` from the loop's structure, O(n) per frequency:
 ///
 /// ```text
-/// L(z) = −z^(−d)·F(z)·[(kp + ki·T/(z − 1))·G_θ(z) + kd·G_q(z)],   d = delay_samples
+/// L(z) = −z^(−d)·[(kp + ki·T/(z − 1))·F_θ(z)·G_θ(z) + kd·F_q(z)·G_q(z)],   d = delay_samples
 /// ```
-/// with `F` the product of the roll-off and notch biquads and `G_θ`, `G_q` the ZOH plant from
+/// (docs/theory.md Eq. 6.28) with `F_θ`, `F_q` each channel's product of its roll-off and notch
+/// biquads (Eq. 6.26) and `G_θ`, `G_q` the ZOH plant from
 /// the held command to θT, θ̇T. The plant `Φ` is block lower-triangular (the actuator drives the
 /// rigid and the elastic blocks, which do not drive each other), so `(zI − Φ)⁻¹Γ` is solved by
 /// block substitution: the actuator scalar, the rigid 3×3 block directly (its poles cluster at
@@ -341,7 +332,8 @@ pub struct LoopTransfer {
     r_td: Vec<Complex<f64>>,
     r_qg: Vec<Complex<f64>>,
     r_qd: Vec<Complex<f64>>,
-    filters: Vec<Biquad>,
+    filters_t: Vec<Biquad>,
+    filters_q: Vec<Biquad>,
     kp: f64,
     kd: f64,
     ki: f64,
@@ -396,17 +388,23 @@ impl LoopTransfer {
             gt += (self.r_tg[k] + self.r_td[k] * xd) * inv;
             gq += (self.r_qg[k] + self.r_qd[k] * xd) * inv;
         }
-        let mut f = Complex::new(1.0, 0.0);
-        for bq in &self.filters {
-            let num = zi * (zi * bq.b[2] + bq.b[1]) + bq.b[0];
-            let den = zi * (zi * bq.a[1] + bq.a[0]) + 1.0;
-            f *= num / den;
-        }
+        // the product of each channel's sections (Eq. 6.26)
+        let product = |bqs: &[Biquad]| {
+            let mut f = Complex::new(1.0, 0.0);
+            for bq in bqs {
+                let num = zi * (zi * bq.b[2] + bq.b[1]) + bq.b[0];
+                let den = zi * (zi * bq.a[1] + bq.a[0]) + 1.0;
+                f *= num / den;
+            }
+            f
+        };
+        let (ft, fq) = (product(&self.filters_t), product(&self.filters_q));
         let mut prop = Complex::new(self.kp, 0.0);
         if self.ki != 0.0 {
             prop += (z - 1.0).inv() * (self.ki * self.period);
         }
-        let c = f * (prop * gt + gq * self.kd);
+        // Eq. 6.28: each channel through its own chain
+        let c = ft * prop * gt + fq * gq * self.kd;
         if self.delay {
             -c * zi
         } else {
@@ -481,19 +479,7 @@ pub fn open_loop_transfer(
             r_qd.push(cx(cq * w[(k, 1)]));
         }
     }
-    let mut filters = Vec::new();
-    if let Some(f) = cfg.rolloff {
-        filters.push(f);
-    }
-    let notch = match cfg.notch {
-        NotchMode::Off => None,
-        NotchMode::Fixed { f0, bandwidth } => Some((notch_frequency.unwrap_or(f0), bandwidth)),
-        NotchMode::Adaptive(a) => Some((notch_frequency.unwrap_or(a.f0), a.bandwidth)),
-    };
-    if let Some((f0, bw)) = notch {
-        let c = NotchCoefficients::new(f0, bw, cfg.fs)?;
-        filters.push(Biquad::from_ba(c.b(), c.a()));
-    }
+    let [filters_t, filters_q] = cfg.channel_biquads(notch_frequency)?;
     let g = cfg.controller;
     let lt = LoopTransfer {
         phi_d: ph(DELTA, DELTA),
@@ -508,7 +494,8 @@ pub fn open_loop_transfer(
         r_td,
         r_qg,
         r_qd,
-        filters,
+        filters_t,
+        filters_q,
         kp: g.kp,
         kd: g.kd,
         ki: g.ki,

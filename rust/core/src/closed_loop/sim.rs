@@ -1,10 +1,12 @@
 //! Time simulation of the loop, one control sample at a time.
 
-use super::config::{LoopConfig, NotchMode};
+use super::config::{
+    ChannelChain, LoopConfig, NotchMode, MAX_ADAPTIVE_SECTIONS, MAX_FIXED_NOTCHES,
+};
 use super::defaults::MAX_SAMPLES;
 use super::plant::{dot, Airframe, ContinuousPlant, DiscreteStep, DELTA};
 use crate::error::{CoreError, CoreResult};
-use crate::notch::{AdaptiveNotch, NotchCoefficients, NotchState};
+use crate::notch::{AdaptiveNotch, AdaptiveNotchCascade, NotchCoefficients, NotchState};
 use crate::pitch::{Actuator, BiquadState};
 
 /// The plant (or the onboard rigid model) with its exact steps and the actuator logic.
@@ -179,8 +181,11 @@ pub struct Sample {
     pub rate_t: f64,
     /// bending deflection at the IMU [m]
     pub deflection: f64,
-    /// notch centre in use [Hz] (NaN without a notch)
+    /// notch centre in use [Hz] (NaN without a notch; the first section's with a cascade)
     pub notch_frequency: f64,
+    /// the centre of every adaptive section in use [Hz], cascade order (the first
+    /// `sections` entries; NaN beyond)
+    pub notch_frequencies: [f64; MAX_ADAPTIVE_SECTIONS],
     /// estimator input: sensed pitch minus the rigid model's prediction [rad]
     pub residual: f64,
 }
@@ -214,11 +219,18 @@ pub struct ClosedLoop {
     plant: PlantStepper,
     model: Option<PlantStepper>,
     observer_gain: [f64; 3],
+    /// the channels' chains `[attitude, rate]` (Eq. 6.26)
+    chains: [ChannelChain; 2],
     lp: [BiquadState; 2],
     prefilter: BiquadState,
-    notch_state: [NotchState; 2],
+    /// each channel's fixed notches: coefficients (set up once) and delay lines
+    chain_coef: [[NotchCoefficients; MAX_FIXED_NOTCHES]; 2],
+    chain_state: [[NotchState; MAX_FIXED_NOTCHES]; 2],
+    /// delay lines of the loop's notch (one per adaptive section) on each channel
+    notch_state: [[NotchState; MAX_ADAPTIVE_SECTIONS]; 2],
     fixed: Option<NotchCoefficients>,
     adaptive: Option<AdaptiveNotch>,
+    cascade: Option<AdaptiveNotchCascade<MAX_ADAPTIVE_SECTIONS>>,
     integral: f64,
     u_prev: f64,
     /// index of the airframe's first state (after the actuator's)
@@ -236,22 +248,35 @@ impl ClosedLoop {
         let p = ContinuousPlant::new(&cfg.actuator, airframe)?;
         let plant = PlantStepper::new(&p, period, cfg.rate_substeps)?;
         let mut observer_gain = [0.0; 3];
-        let (fixed, adaptive, model) = match cfg.notch {
-            NotchMode::Off => (None, None, None),
-            NotchMode::Fixed { f0, bandwidth } => (
-                Some(NotchCoefficients::new(f0, bandwidth, cfg.fs)?),
-                None,
-                None,
-            ),
-            NotchMode::Adaptive(a) => {
+        let (mut fixed, mut adaptive, mut cascade, mut model) = (None, None, None, None);
+        match cfg.notch {
+            NotchMode::Off => {}
+            NotchMode::Fixed { f0, bandwidth } => {
+                fixed = Some(NotchCoefficients::new(f0, bandwidth, cfg.fs)?);
+            }
+            NotchMode::Adaptive(_) | NotchMode::Cascade(_) => {
                 let rigid =
                     ContinuousPlant::new(&cfg.actuator, &Airframe::paper(&cfg.rigid, 0.0, None)?)?;
                 let m = PlantStepper::new(&rigid, period, cfg.rate_substeps)?;
                 let theta = rigid.actuator_states;
                 observer_gain = observer_gain_for(&m.full, theta, cfg.observer_hz, period)?;
-                (None, Some(AdaptiveNotch::new(a)?), Some(m))
+                model = Some(m);
+                match cfg.notch {
+                    NotchMode::Adaptive(a) => adaptive = Some(AdaptiveNotch::new(a)?),
+                    NotchMode::Cascade(c) => cascade = Some(AdaptiveNotchCascade::new(c)?),
+                    _ => {}
+                }
             }
-        };
+        }
+        let chains = cfg.chains();
+        // placeholder coefficients beyond each chain's length are never used
+        let unit = NotchCoefficients::new(0.25 * cfg.fs, 0.1 * cfg.fs, cfg.fs)?;
+        let mut chain_coef = [[unit; MAX_FIXED_NOTCHES]; 2];
+        for (coef, ch) in chain_coef.iter_mut().zip(&chains) {
+            for (c, &(f0, bw)) in coef.iter_mut().zip(ch.notches()) {
+                *c = NotchCoefficients::new(f0, bw, cfg.fs)?;
+            }
+        }
         Ok(Self {
             cfg,
             period,
@@ -259,11 +284,15 @@ impl ClosedLoop {
             theta: p.actuator_states,
             plant,
             model,
+            chains,
             lp: Default::default(),
             prefilter: BiquadState::default(),
+            chain_coef,
+            chain_state: Default::default(),
             notch_state: Default::default(),
             fixed,
             adaptive,
+            cascade,
             integral: 0.0,
             u_prev: 0.0,
             observer_gain,
@@ -318,34 +347,73 @@ impl ClosedLoop {
     pub fn step(&mut self, theta_ref: f64) -> Sample {
         let [theta_t, rate_t, theta, theta_b, deflection] = self.plant.outputs();
         let x = &self.plant.x;
-        let (mut zt, mut zr) = (theta_t, rate_t);
-        if let Some(f) = &self.cfg.rolloff {
-            zt = self.lp[0].process(f, zt);
-            zr = self.lp[1].process(f, zr);
+        // each channel: roll-off, then its fixed notches (Eq. 6.26)
+        let mut z = [theta_t, rate_t];
+        for (ch, zc) in z.iter_mut().enumerate() {
+            let chain = &self.chains[ch];
+            if let Some(f) = &chain.rolloff {
+                *zc = self.lp[ch].process(f, *zc);
+            }
+            let n = chain.notches().len();
+            for (st, c) in self.chain_state[ch][..n]
+                .iter_mut()
+                .zip(&self.chain_coef[ch][..n])
+            {
+                *zc = st.process(c, *zc);
+            }
         }
         let mut residual = f64::NAN;
         let mut notch_frequency = f64::NAN;
-        if let (Some(est), Some(model)) = (&mut self.adaptive, &self.model) {
+        let mut notch_frequencies = [f64::NAN; MAX_ADAPTIVE_SECTIONS];
+        // then the loop's notch on the channels that take it
+        let takes = [self.chains[0].notch, self.chains[1].notch];
+        if let Some(model) = &self.model {
             residual = theta_t - model.x[model.x.len() - 3];
             let input = match &self.cfg.estimator_prefilter {
                 Some(f) => self.prefilter.process(f, residual),
                 None => residual,
             };
             // tiny inputs flushed to zero (subnormal protection, see plant::FLUSH_BELOW)
-            est.update(if input.abs() < super::plant::FLUSH_BELOW {
+            let input = if input.abs() < super::plant::FLUSH_BELOW {
                 0.0
             } else {
                 input
-            });
-            let c = est.coefficients();
-            notch_frequency = est.frequency();
-            zt = self.notch_state[0].process(&c, zt);
-            zr = self.notch_state[1].process(&c, zr);
+            };
+            if let Some(est) = &mut self.adaptive {
+                est.update(input);
+                let c = est.coefficients();
+                notch_frequency = est.frequency();
+                notch_frequencies[0] = notch_frequency;
+                for (ch, zc) in z.iter_mut().enumerate() {
+                    if takes[ch] {
+                        *zc = self.notch_state[ch][0].process(&c, *zc);
+                    }
+                }
+            } else if let Some(est) = &mut self.cascade {
+                // Eq. 6.4.2–6.4.5 on the estimator input; its applied sections filter the
+                // channels in cascade order (Eq. 6.27)
+                est.update(input);
+                for (k, sec) in est.sections().iter().enumerate() {
+                    let c = sec.coefficients();
+                    notch_frequencies[k] = sec.frequency();
+                    for (ch, zc) in z.iter_mut().enumerate() {
+                        if takes[ch] {
+                            *zc = self.notch_state[ch][k].process(&c, *zc);
+                        }
+                    }
+                }
+                notch_frequency = notch_frequencies[0];
+            }
         } else if let Some(c) = &self.fixed {
             notch_frequency = c.frequency(self.cfg.fs);
-            zt = self.notch_state[0].process(c, zt);
-            zr = self.notch_state[1].process(c, zr);
+            notch_frequencies[0] = notch_frequency;
+            for (ch, zc) in z.iter_mut().enumerate() {
+                if takes[ch] {
+                    *zc = self.notch_state[ch][0].process(c, *zc);
+                }
+            }
         }
+        let [zt, zr] = z;
         let g = &self.cfg.controller;
         let e = zt - theta_ref;
         let lim = self.cfg.actuator.deflection_limit;
@@ -366,6 +434,7 @@ impl ClosedLoop {
             rate_t,
             deflection,
             notch_frequency,
+            notch_frequencies,
             residual,
         };
         self.plant.advance(applied, &self.cfg.actuator);
@@ -387,6 +456,7 @@ impl ClosedLoop {
     /// command is NaN): the last entry of a run that diverged.
     pub fn peek(&self) -> Sample {
         let x = &self.plant.x;
+        let f = self.notch_frequencies();
         Sample {
             time: self.time(),
             delta: x[DELTA],
@@ -396,13 +466,35 @@ impl ClosedLoop {
             theta_t: dot(&self.plant.c_theta, x),
             rate_t: dot(&self.plant.c_rate, x),
             deflection: dot(&self.plant.c_defl, x),
-            notch_frequency: match (&self.adaptive, &self.fixed) {
-                (Some(a), _) => a.frequency(),
-                (None, Some(c)) => c.frequency(self.cfg.fs),
-                _ => f64::NAN,
-            },
+            notch_frequency: f[0],
+            notch_frequencies: f,
             residual: f64::NAN,
         }
+    }
+
+    /// Number of notch sections whose centres a sample records: the cascade's sections, 1 for
+    /// one notch, 0 without.
+    pub fn sections(&self) -> usize {
+        match (&self.cascade, &self.adaptive, &self.fixed) {
+            (Some(c), _, _) => c.len(),
+            (None, Some(_), _) | (None, None, Some(_)) => 1,
+            _ => 0,
+        }
+    }
+
+    /// The current centre of every notch section [Hz] (NaN beyond [`Self::sections`]).
+    pub fn notch_frequencies(&self) -> [f64; MAX_ADAPTIVE_SECTIONS] {
+        let mut f = [f64::NAN; MAX_ADAPTIVE_SECTIONS];
+        if let Some(c) = &self.cascade {
+            for (fk, s) in f.iter_mut().zip(c.sections()) {
+                *fk = s.frequency();
+            }
+        } else if let Some(a) = &self.adaptive {
+            f[0] = a.frequency();
+        } else if let Some(c) = &self.fixed {
+            f[0] = c.frequency(self.cfg.fs);
+        }
+        f
     }
 
     /// `true` while every plant state is finite and |θb| ≤ the divergence bound.
@@ -437,8 +529,13 @@ pub struct LoopResponse {
     pub rate_t: Vec<f64>,
     /// IMU bending deflection [m]
     pub deflection: Vec<f64>,
-    /// notch centre in use [Hz] (NaN without notch)
+    /// notch centre in use [Hz] (NaN without notch; the first section's with a cascade)
     pub notch_frequency: Vec<f64>,
+    /// number of notch sections recorded in `notch_frequencies` (0 without notch)
+    pub sections: usize,
+    /// the centre of every section [Hz], sample-major: `notch_frequencies[i·sections + k]` is
+    /// section k at sample i
+    pub notch_frequencies: Vec<f64>,
     /// estimator input [rad] (NaN unless adaptive)
     pub residual: Vec<f64>,
     /// `Some(t)` if the run stopped at t because the state left the divergence bound
@@ -446,9 +543,11 @@ pub struct LoopResponse {
 }
 
 impl LoopResponse {
-    fn with_capacity(n: usize) -> Self {
+    fn with_capacity(n: usize, sections: usize) -> Self {
         let v = || Vec::with_capacity(n);
         Self {
+            sections,
+            notch_frequencies: Vec::with_capacity(n * sections),
             time: v(),
             delta: v(),
             delta_cmd: v(),
@@ -473,6 +572,8 @@ impl LoopResponse {
         self.rate_t.push(s.rate_t);
         self.deflection.push(s.deflection);
         self.notch_frequency.push(s.notch_frequency);
+        self.notch_frequencies
+            .extend_from_slice(&s.notch_frequencies[..self.sections]);
         self.residual.push(s.residual);
     }
 }
@@ -515,7 +616,7 @@ pub fn run_until(
             value: n_samples as f64,
         });
     }
-    let mut out = LoopResponse::with_capacity(n_samples);
+    let mut out = LoopResponse::with_capacity(n_samples, lp.sections());
     for i in 0..n_samples {
         if i % CANCEL_STRIDE == 0 {
             cancel.check()?;
