@@ -854,6 +854,17 @@ class PitchLoop:
         elif notch is not None:
             f0 = float(notch_f0)  # type: ignore[arg-type]
             est = self.filters.notch.estimator  # type: ignore[union-attr]
+            kw.update(
+                notch=notch,
+                notch_f0=f0,
+                notch_bandwidth=self.notch_bandwidth,
+                forgetting=self.forgetting,
+                f_min=min(est.band_low, f0),  # type: ignore[type-var]
+                f_max=max(min(est.band_high, 0.45 * self.fs), f0),  # type: ignore[type-var]
+                estimator_highpass_hz=est.highpass,
+                observer_hz=est.observer,
+                hold_level=est.hold_level,
+            )
         try:
             return _core.LoopConfig(**kw)
         except ValueError as exc:

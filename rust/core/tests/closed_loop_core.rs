@@ -480,3 +480,82 @@ fn second_order_actuator_is_exact_and_respects_its_limits() {
     assert!(name(Actuator::second_order(0.0, 0.6, 1.0, 1.0).unwrap_err()) == "frequency");
     assert!(name(Actuator::second_order(10.0, 0.0, 1.0, 1.0).unwrap_err()) == "damping");
 }
+
+/// Filter chains per channel (docs/theory.md Eq. 6.26–6.27): the paper's chain given per
+/// channel is the paper's loop bit for bit, a one-section cascade is the adaptive notch bit for
+/// bit, and a step with a two-section cascade and fixed notches on both channels does not
+/// allocate.
+#[test]
+fn channel_chains_and_the_cascade_in_the_loop() {
+    use flexlv_core::closed_loop::ChannelChain;
+    use flexlv_core::notch::NotchCascadeConfig;
+    let el = elastic(102.0, 8);
+    let single = AdaptiveNotchConfig {
+        f_min: 20.0,
+        f_max: 400.0,
+        ..AdaptiveNotchConfig::new(FS, 57.0, 8.0)
+    };
+    let paper = config(NotchMode::Adaptive(single), 1.0, 1.0);
+    let airframe = af(&paper, Some(&el));
+    let run = |c: LoopConfig| simulate(c, &airframe, 0.5, &[], None).unwrap();
+    let reference = run(paper);
+    // the same chain given per channel
+    let chain = ChannelChain::new(paper.rolloff, &[], true).unwrap();
+    let per_channel = LoopConfig {
+        rolloff: None,
+        channels: Some([chain; 2]),
+        ..paper
+    };
+    let r = run(per_channel);
+    assert_eq!(r.theta_t, reference.theta_t);
+    assert_eq!(r.notch_frequency, reference.notch_frequency);
+    // a cascade of one section
+    let one = NotchCascadeConfig::from_sections(&[single], 8.0).unwrap();
+    let r = run(LoopConfig {
+        notch: NotchMode::Cascade(one),
+        ..paper
+    });
+    assert_eq!(r.theta_t, reference.theta_t);
+    assert_eq!(r.notch_frequencies, reference.notch_frequency);
+    assert_eq!(r.sections, 1);
+    // two sections and two fixed notches per channel: no allocation per step
+    let two = NotchCascadeConfig::from_sections(
+        &[single, AdaptiveNotchConfig { f0: 150.0, ..single }],
+        8.0,
+    )
+    .unwrap();
+    let fixed = ChannelChain::new(paper.rolloff, &[(120.0, 10.0), (230.0, 5.0)], true).unwrap();
+    let rate = ChannelChain::new(None, &[(90.0, 10.0)], false).unwrap();
+    let c = LoopConfig {
+        rolloff: None,
+        notch: NotchMode::Cascade(two),
+        channels: Some([fixed, rate]),
+        ..paper
+    };
+    let mut lp = ClosedLoop::new(c, &airframe).unwrap();
+    assert_eq!(lp.sections(), 2);
+    lp.step(0.0035);
+    let before = ALLOCS.with(|c| c.get());
+    let mut acc = 0.0;
+    for _ in 0..2000 {
+        let s = lp.step(0.0035);
+        acc += s.delta + s.notch_frequencies[1];
+    }
+    assert_eq!(ALLOCS.with(|c| c.get()), before);
+    assert!(acc.is_finite());
+    // a roll-off both shared and per channel is refused
+    let both = LoopConfig {
+        channels: Some([fixed, rate]),
+        ..paper
+    };
+    assert!(both.validate().is_err());
+    // a fixed notch beyond Nyquist in a chain is refused, naming it
+    let bad = ChannelChain::new(None, &[(600.0, 10.0)], true).unwrap();
+    let c = LoopConfig {
+        rolloff: None,
+        channels: Some([bad, rate]),
+        ..paper
+    };
+    assert!(c.validate().is_err());
+    assert!(ChannelChain::new(None, &[(10.0, 1.0); 9], true).is_err());
+}

@@ -245,7 +245,12 @@ pub fn open_loop(
     let (ct, cq) = (&chains[0], &chains[1]);
     let mut urow = vec![0.0; dim];
     for j in 0..np {
-        urow[j] = g.kp * ct.d * p.c_theta[j] + g.kd * cq.d * p.c_rate[j];
+        urow[j] = if ct.d == cq.d {
+            // one chain on both channels: the sum in the order of the paper's loop
+            ct.d * (g.kp * p.c_theta[j] + g.kd * p.c_rate[j])
+        } else {
+            g.kp * ct.d * p.c_theta[j] + g.kd * cq.d * p.c_rate[j]
+        };
     }
     for j in 0..nt {
         urow[np + j] = g.kp * ct.c[j];
@@ -404,7 +409,11 @@ impl LoopTransfer {
             prop += (z - 1.0).inv() * (self.ki * self.period);
         }
         // Eq. 6.28: each channel through its own chain
-        let c = ft * prop * gt + fq * gq * self.kd;
+        let c = if self.filters_t == self.filters_q {
+            ft * (prop * gt + gq * self.kd)
+        } else {
+            ft * prop * gt + fq * gq * self.kd
+        };
         if self.delay {
             -c * zi
         } else {
