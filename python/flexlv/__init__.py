@@ -256,15 +256,15 @@ if TYPE_CHECKING:  # the names as static type checkers and IDEs see them
     from flexlv.ascent_loop import AscentLoop, AscentMarginTable, SloshTank
     from flexlv.control import (
         Actuator,
+        AdaptiveCascade,
         AdaptiveNotch,
         AscentMargins,
         AscentPoint,
         BandwidthDesign,
+        ChannelFilters,
         Estimator,
         FilterChain,
         FixedNotch,
-        AdaptiveCascade,
-        ChannelFilters,
         Imu,
         LinearAnalysis,
         LoopEigenvalues,

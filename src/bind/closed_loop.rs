@@ -6,14 +6,14 @@
 use flexlv_core::closed_loop::{
     analyse, default_forgetting, frequency_response, margins_batch_until,
     margins_sweep_given_until, margins_sweep_until, notch_target, open_loop, sample_count,
-    simulate_until, vehicle_defaults, AdaptiveNotchConfig, Airframe, ElasticModel, Layout,
-    ChannelChain, LoopConfig, MarginCriteria, NotchCentre, NotchMode, SweepPoint, VehicleSource,
+    simulate_until, vehicle_defaults, AdaptiveNotchConfig, Airframe, ChannelChain, ElasticModel,
+    Layout, LoopConfig, MarginCriteria, NotchCentre, NotchMode, SweepPoint, VehicleSource,
     DEFAULT_CRITERIA, DEFAULT_LOOP, MAX_BATCH, MAX_SAMPLES,
 };
+use flexlv_core::notch::{default_band, NotchCascadeConfig};
 use flexlv_core::pitch::{
     Actuator, ActuatorDynamics, Biquad, Controller, FlightCondition, RigidPitch,
 };
-use flexlv_core::notch::{default_band, NotchCascadeConfig};
 use flexlv_core::CoreError;
 use numpy::{
     Complex64, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, ToPyArray,
@@ -330,23 +330,22 @@ impl PyLoopConfig {
                 )))
             }
         };
-        let channels = match (&attitude_chain, &rate_chain) {
-            (None, None) => None,
-            (Some(a), Some(r)) => {
-                if rolloff_hz.is_some() {
-                    return Err(pyo3::exceptions::PyValueError::new_err(
+        let channels =
+            match (&attitude_chain, &rate_chain) {
+                (None, None) => None,
+                (Some(a), Some(r)) => {
+                    if rolloff_hz.is_some() {
+                        return Err(pyo3::exceptions::PyValueError::new_err(
                         "with attitude_chain and rate_chain the roll-off belongs to each chain \
                          (rolloff_hz must be None)",
                     ));
+                    }
+                    Some([a.core(fs).map_err(e)?, r.core(fs).map_err(e)?])
                 }
-                Some([a.core(fs).map_err(e)?, r.core(fs).map_err(e)?])
-            }
-            _ => {
-                return Err(pyo3::exceptions::PyTypeError::new_err(
+                _ => return Err(pyo3::exceptions::PyTypeError::new_err(
                     "attitude_chain and rate_chain go together (a ChannelChain each), or neither",
-                ))
-            }
-        };
+                )),
+            };
         let estimator_prefilter = match estimator_highpass_hz {
             None => None,
             Some(fc) => Some(Biquad::highpass(fc, std::f64::consts::FRAC_1_SQRT_2, fs).map_err(e)?),

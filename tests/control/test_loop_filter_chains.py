@@ -49,7 +49,9 @@ def test_fixed_notches_multiply_the_open_loop(base, notch):
     ol = lp.at(P0, notch, notch_frequency=f0).open_loop()
     names = ol.state_labels
     n_extra = 2 * len(extra)
-    n_base = sum(1 for s in base.at(P0, notch, notch_frequency=f0).open_loop().state_labels if "filter_theta" in s)
+    n_base = sum(
+        1 for s in base.at(P0, notch, notch_frequency=f0).open_loop().state_labels if "filter_theta" in s
+    )
     assert sum(1 for s in names if "filter_theta" in s) == n_base + n_extra
     assert sum(1 for s in names if "filter_rate" in s) == n_base + n_extra
     z = np.sort_complex(np.asarray(lp.analyse(P0, notch, f0).z))
@@ -155,3 +157,13 @@ def test_filter_parts_are_validated():
     # the core's range of a notch, at the loop's rate
     with pytest.raises(ValueError, match="f0"):
         flexlv.PitchLoop(filters=flexlv.FilterChain(notches=(flexlv.FixedNotch(600.0),)))
+
+
+def test_the_dispersions_refuse_chains_they_do_not_carry():
+    from flexlv.dispersions.run import loop_spec
+
+    assert loop_spec(flexlv.PitchLoop())["loop"]["notch_bandwidth"] > 0
+    lp = flexlv.PitchLoop(filters=flexlv.FilterChain(notches=(flexlv.FixedNotch(150.0),)))
+    assert lp.per_channel
+    with pytest.raises(ValueError, match="per-channel chains"):
+        loop_spec(lp)

@@ -488,17 +488,31 @@ class PitchLoop:
         return LOOP_DEFAULTS.rolloff_damping if r is None else r.damping
 
     @property
+    def per_channel(self) -> bool:
+        """Whether the channels run chains of their own (fixed notches or a
+        :class:`ChannelFilters`), beyond the roll-off and notch shared by both."""
+        return self._per_channel
+
+    @property
+    def notch_settings(self) -> Notch:
+        """The loop's :class:`Notch` (every default resolved), shared by the channels that take
+        it."""
+        n = self.filters.notch
+        assert n is not None  # the loop's chain always holds its notch's settings
+        return n
+
+    @property
     def notch_bandwidth(self) -> float:
-        return float(self.filters.notch.bandwidth)  # type: ignore[arg-type]
+        return float(self.notch_settings.bandwidth)  # type: ignore[arg-type]
 
     @property
     def notch_f0(self) -> float | None:
-        f0 = self.filters.notch.f0
+        f0 = self.notch_settings.f0
         return None if f0 is FROM_VEHICLE else float(f0)  # type: ignore[arg-type]
 
     @property
     def forgetting(self) -> float:
-        return float(self.filters.notch.forgetting)  # type: ignore[arg-type]
+        return float(self.notch_settings.forgetting)  # type: ignore[arg-type]
 
     @property
     def force_per_rad(self) -> float:
@@ -745,7 +759,7 @@ class PitchLoop:
             elif self.notch_f0 is not None:
                 start = self.notch_f0
             else:
-                factor = self.filters.notch.start_factor if notch == "adaptive" else 1.0
+                factor = self.notch_settings.start_factor if notch == "adaptive" else 1.0
                 start = min(target * factor, 0.45 * self.fs)  # type: ignore[operator]
         cfg = self._config(notch, start, "notch_f0" if notch_start is None else start_name)
         if centre is not None and cascade is None:
@@ -846,14 +860,14 @@ class PitchLoop:
                 notch_bandwidth=cascade.bandwidth,
                 forgetting=cascade.forgetting,
                 f_min=min(est.band_low, *cascade.f0),  # type: ignore[type-var]
-                f_max=max(min(est.band_high, 0.45 * self.fs), *cascade.f0),  # type: ignore[type-var, arg-type]
+                f_max=max(min(est.band_high, 0.45 * self.fs), *cascade.f0),  # type: ignore[type-var]
                 estimator_highpass_hz=est.highpass,
                 observer_hz=est.observer,
                 hold_level=est.hold_level,
             )
         elif notch is not None:
             f0 = float(notch_f0)  # type: ignore[arg-type]
-            est = self.filters.notch.estimator  # type: ignore[union-attr]
+            est = self.notch_settings.estimator
             kw.update(
                 notch=notch,
                 notch_f0=f0,

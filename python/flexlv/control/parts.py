@@ -437,7 +437,11 @@ class FixedNotch:
     bandwidth: float | FromVehicle = FROM_VEHICLE
 
     def __post_init__(self):
-        _set(self, "f0",_validate.real("FixedNotch.f0", self.f0, lo=0.0, open_lo=True, allowed="0 < f0 < fs/2 Hz"))
+        _set(
+            self,
+            "f0",
+            _validate.real("FixedNotch.f0", self.f0, lo=0.0, open_lo=True, allowed="0 < f0 < fs/2 Hz"),
+        )
         _set(
             self,
             "bandwidth",
@@ -476,7 +480,7 @@ class AdaptiveCascade:
                 f"got {type(self.f0).__name__} {self.f0!r}"
             )
         f0 = tuple(
-           _validate.real(f"AdaptiveCascade.f0[{i}]", v, lo=0.0, open_lo=True, allowed="0 < f0 < fs/2 Hz")
+            _validate.real(f"AdaptiveCascade.f0[{i}]", v, lo=0.0, open_lo=True, allowed="0 < f0 < fs/2 Hz")
             for i, v in enumerate(self.f0)
         )
         if not 1 <= len(f0) <= MAX_ADAPTIVE_SECTIONS:
@@ -500,7 +504,7 @@ class AdaptiveCascade:
             _set(
                 self,
                 "min_separation",
-               _validate.real(
+                _validate.real(
                     "AdaptiveCascade.min_separation",
                     self.min_separation,
                     lo=0.0,

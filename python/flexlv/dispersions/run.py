@@ -97,6 +97,12 @@ def loop_spec(loop) -> dict:
     v = loop.vehicle
     if not isinstance(v, Vehicle) or getattr(loop, "_elastic", None) is not None:
         raise ValueError("loop must be built on a flexlv.Vehicle (not a user elastic model) to be dispersed")
+    if loop.per_channel or loop.filters.adaptive is not None:
+        raise ValueError(
+            "loop: the dispersions carry one roll-off and one notch on both channels; allowed: "
+            "filters=FilterChain(rolloff, notch) without fixed notches, per-channel chains or an "
+            "adaptive cascade"
+        )
     rigid = loop.rigid
     x_imu = v.x_imu if loop.x_imu is None else loop.x_imu
     x_force = v.x_force if loop.x_force is None else loop.x_force

@@ -520,7 +520,13 @@ fn channel_chains_and_the_cascade_in_the_loop() {
     assert_eq!(r.sections, 1);
     // two sections and two fixed notches per channel: no allocation per step
     let two = NotchCascadeConfig::from_sections(
-        &[single, AdaptiveNotchConfig { f0: 150.0, ..single }],
+        &[
+            single,
+            AdaptiveNotchConfig {
+                f0: 150.0,
+                ..single
+            },
+        ],
         8.0,
     )
     .unwrap();

@@ -12,6 +12,9 @@ pub const MAX_ADAPTIVE_SECTIONS: usize = 4;
 /// Which notch sits in the feedback path (both channels, θT and θ̇T, after the roll-off filter;
 /// with [`LoopConfig::channels`] after each channel's fixed notches, on the channels that take
 /// it).
+// the cascade's sections are stored inline (fixed size, `Copy`, no allocation): the loop's
+// configuration is copied by value
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum NotchMode {
     /// No notch.
@@ -36,7 +39,10 @@ impl NotchMode {
     /// The notch sections frozen for the linear analysis, as (centre, width) in Hz, at most
     /// [`MAX_ADAPTIVE_SECTIONS`]: the fixed notch, the adaptive notch or every cascade section
     /// at its initial centre; `notch_frequency` replaces the first section's centre.
-    pub fn frozen(&self, notch_frequency: Option<f64>) -> ([(f64, f64); MAX_ADAPTIVE_SECTIONS], usize) {
+    pub fn frozen(
+        &self,
+        notch_frequency: Option<f64>,
+    ) -> ([(f64, f64); MAX_ADAPTIVE_SECTIONS], usize) {
         let mut out = [(0.0, 0.0); MAX_ADAPTIVE_SECTIONS];
         let n = match *self {
             NotchMode::Off => 0,
