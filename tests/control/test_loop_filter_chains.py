@@ -167,3 +167,20 @@ def test_the_dispersions_refuse_chains_they_do_not_carry():
     assert lp.per_channel
     with pytest.raises(ValueError, match="per-channel chains"):
         loop_spec(lp)
+
+
+def test_a_chain_without_the_loop_notch_is_never_notched(base):
+    lp = flexlv.PitchLoop(filters=flexlv.FilterChain(notch=None))
+    f = np.array([40.0, 66.0, 90.0])
+    # the call's notch filters no channel: the loop with the roll-off alone
+    assert np.allclose(
+        lp.frequency_response(P0, f, "fixed", 66.0), base.frequency_response(P0, f, None), rtol=1e-12
+    )
+    # a cascade analysed at its initial centres in the margins sweep as at one operating point
+    cascade = flexlv.PitchLoop(filters=flexlv.FilterChain(adaptive=flexlv.AdaptiveCascade(f0=(60.0, 120.0))))
+    assert cascade.at(P0, "adaptive").notch_frequency == 60.0
+    one = cascade.at(P0, "adaptive").margins()
+    sweep = cascade.margins([P0], "adaptive")
+    assert np.array_equal(np.asarray(one.notch_frequency), np.asarray(sweep.notch_frequency))
+    for name in ("gain_margin_db", "phase_margin_deg", "mode_gain_margin_db"):
+        assert np.allclose(getattr(one, name), getattr(sweep, name), rtol=1e-9, equal_nan=True), name

@@ -383,7 +383,9 @@ class PitchLoop:
             self.bandwidth = self.bandwidth_damping = None
             self.controller = design
         # the filters, with the defaults that follow the vehicle
-        self._per_channel = isinstance(filters, ChannelFilters) or bool(filters.notches)
+        self._per_channel = (
+            isinstance(filters, ChannelFilters) or bool(filters.notches) or filters.notch is None
+        )
         channels = filters if isinstance(filters, ChannelFilters) else ChannelFilters(filters, filters)
         resolved = (self._resolve_chain(channels.attitude, vd), self._resolve_chain(channels.rate, vd))
         #: the filters of each channel, every default resolved
@@ -1141,6 +1143,9 @@ class PitchLoop:
                 open_lo=True,
                 allowed="0 < notch_frequency < fs/2 Hz",
             )
+        elif notch == "adaptive" and self.filters.adaptive is not None:
+            # the cascade frozen at its initial centres, as in :meth:`at`
+            notch_frequency = self.filters.adaptive.f0[0]
         elif notch is not None and self.notch_f0 is not None:
             notch_frequency = self.notch_f0
         probe = notch_frequency if notch_frequency is not None else self.fs / 4

@@ -371,7 +371,8 @@ class Estimator:
 
 @dataclass(frozen=True)
 class Notch:
-    """The notch on both channels: −3 dB width ``bandwidth`` [Hz] (default :data:`FROM_VEHICLE`:
+    """The loop's notch, on both channels (on the channels whose chain takes it, with
+    :class:`ChannelFilters`): −3 dB width ``bandwidth`` [Hz] (default :data:`FROM_VEHICLE`:
     ``min(8 Hz, 0.3·f₁)``, docs/theory.md Eq. 6.24); centre ``f0`` [Hz] (default
     :data:`FROM_VEHICLE`: the dominant bending frequency at the operating point — with flight
     parts the first bending mode of the operating point — the adaptive notch
