@@ -76,6 +76,16 @@ impl NotchMode {
 /// The structural filters of one channel (docs/theory.md Eq. 6.26), in order: the roll-off, the
 /// fixed notches, then — if `notch` — the loop's [`NotchMode`] (the one estimator's notch or
 /// cascade is shared by the channels that take it). Fixed size, `Copy`.
+///
+/// Per sample n, channel c (y_θ = θT, y_q = θ̇T), each section with its own delay line
+/// ([`crate::pitch::BiquadState`], [`crate::notch::NotchState`]; Eq. 6.27):
+/// ```text
+/// w₀ = R_c(y_c(n))                        roll-off (transposed direct form II), or y_c(n)
+/// w_i = H(w_{i−1}; α_i, β_i), i = 1…m_c    fixed notches, α = −cos(2π f₀/fs) (sign convention
+///                                          of crate::notch), β from the −3 dB width
+/// z_c(n) = H(…H(w_m; α_1(n), β_1)…; α_K(n), β_K)   the loop's K sections if `notch`,
+///                                          α_k(n) from this sample's estimator update
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ChannelChain {
     /// roll-off low-pass, `None` for none

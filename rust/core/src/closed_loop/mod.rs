@@ -10,6 +10,10 @@
 //!          │
 //!     FRLS (α) ◄── θT − θ̂ (onboard rigid model driven by the same command, §3.3)
 //! ```
+//! Each channel (θT, θ̇T) runs its own [`ChannelChain`] — roll-off, fixed notches, then the
+//! loop's notch or adaptive cascade ([`NotchMode`]) — or, without [`LoopConfig::channels`], the
+//! shared roll-off and notch drawn above (docs/theory.md §6.8).
+//!
 //! * [`Airframe`] — any continuous single-input plant from the effector angle to the blended
 //!   sensed attitude and rate; [`Airframe::paper`] is the paper's (rigid pitch of Eq. 18 and the
 //!   [`ElasticModel`], the modal matrices in SI units however they were computed).
