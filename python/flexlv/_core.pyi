@@ -85,6 +85,9 @@ __all__ = [
     "flight_condition_defaults",
     "flight_plant",
     "flight_rigid_pitch",
+    "flight_sensor_station",
+    "flight_slosh_frequencies",
+    "flight_mode_boundary",
     "integrate_modal",
     "loop_analyse",
     "loop_continuous_plant",
@@ -1108,6 +1111,11 @@ def flight_rigid_pitch(
     sensors: Sequence[_SensorLike],
 ) -> tuple[list[float], list[float]]: ...
 def nulling_weights(slopes: Sequence[float]) -> NDArray[np.float64]: ...
+def flight_sensor_station(structure: VehicleStructure, x_imu: float | None) -> float: ...
+def flight_slosh_frequencies(
+    structure: VehicleStructure, thrust: float, slosh_: Sequence[_SloshLike], aero_: _AeroLike | None
+) -> list[float]: ...
+def flight_mode_boundary(slosh_hz: Sequence[float], first_mode_hz: float) -> float: ...
 
 # --- direction control and pulsating thrust (src/bind/pulsating.rs) ----------------------
 MAX_GAIN: float

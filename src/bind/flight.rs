@@ -6,6 +6,7 @@ use super::closed_loop::PyAirframe;
 use super::mat_to_array;
 use super::structure::PyRitzModel;
 use super::vehicle::PyVehicleStructure;
+use flexlv_core::flight::defaults as core_defaults;
 use flexlv_core::flight::{
     flight_plant as core_plant, loop_airframe, nulling_weights as core_nulling, rigid_pitch,
     Actuator, Aerodynamics, Control, Engine, FlightError, FlightPlant, FlightSetup, InputError,
@@ -395,6 +396,49 @@ fn nulling_weights<'py>(py: Python<'py>, slopes: Vec<f64>) -> PyResult<Bound<'py
     Ok(w.into_pyarray(py))
 }
 
+/// The default sensor station, m from the nose (docs/theory.md Eq. 9.25): `x_imu` if given,
+/// else just aft of the nose segment (0.2 L for one segment).
+#[pyfunction]
+#[pyo3(signature = (structure, x_imu))]
+fn flight_sensor_station(structure: &PyVehicleStructure, x_imu: Option<f64>) -> f64 {
+    core_defaults::sensor_station(&structure.inner, x_imu)
+}
+
+/// The uncoupled slosh frequencies, Hz, at `thrust` (N) with the aerodynamics' drag
+/// (docs/theory.md Eq. 9.14).
+#[pyfunction]
+#[pyo3(signature = (structure, thrust, slosh_, aero_))]
+fn flight_slosh_frequencies(
+    structure: &PyVehicleStructure,
+    thrust: f64,
+    slosh_: Vec<SloshArg>,
+    aero_: Option<AeroArg>,
+) -> PyResult<Vec<f64>> {
+    let sl = slosh_
+        .iter()
+        .enumerate()
+        .map(|(k, s)| slosh(s, Some(k)))
+        .collect::<PyResult<Vec<_>>>()?;
+    let drag = aero_
+        .as_ref()
+        .map(aero)
+        .transpose()?
+        .map_or(0.0, |a| a.drag());
+    Ok(core_defaults::slosh_frequencies_hz(
+        &structure.inner,
+        thrust,
+        drag,
+        &sl,
+    ))
+}
+
+/// The boundary, Hz, between the rigid and slosh poles and the bending modes
+/// (docs/theory.md Eq. 9.25), from the slosh frequencies and the first bending frequency.
+#[pyfunction]
+fn flight_mode_boundary(slosh_hz: Vec<f64>, first_mode_hz: f64) -> f64 {
+    core_defaults::mode_boundary_hz(&slosh_hz, first_mode_hz)
+}
+
 /// Registers the flight stage.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyFlightPlant>()?;
@@ -402,6 +446,9 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(flight_airframe, m)?)?;
     m.add_function(wrap_pyfunction!(flight_rigid_pitch, m)?)?;
     m.add_function(wrap_pyfunction!(nulling_weights, m)?)?;
+    m.add_function(wrap_pyfunction!(flight_sensor_station, m)?)?;
+    m.add_function(wrap_pyfunction!(flight_slosh_frequencies, m)?)?;
+    m.add_function(wrap_pyfunction!(flight_mode_boundary, m)?)?;
     m.add_function(wrap_pyfunction!(check_engine, m)?)?;
     m.add_function(wrap_pyfunction!(check_slosh, m)?)?;
     m.add_function(wrap_pyfunction!(check_aero, m)?)?;

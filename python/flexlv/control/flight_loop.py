@@ -12,7 +12,6 @@ rigid and slosh poles and the bending modes) are written here once, each with it
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -22,20 +21,17 @@ from flexlv.flight.parts import Aerodynamics, Engine, Sensor, SloshMode, Transve
 
 __all__ = ["FlightParts", "sensor_station"]
 
-#: Fraction of the vehicle's length aft of the nose segment where the default sensors sit.
-STATION_OFFSET = 0.01
-
 
 def sensor_station(vehicle) -> float:
-    """The default station [m from the nose] of the flight loop's sensors (Eq. 9.25): the vehicle's
-    ``x_imu`` if it was given, else just aft of the nose segment (the first joint plus 1 % of
-    the length: the equipment bay below a fairing), or 0.2·L for a one-segment vehicle."""
-    if getattr(vehicle, "x_imu_given", True):
+    """The default station [m from the nose] of the flight loop's sensors (Eq. 9.25, the core's
+    rule): the vehicle's ``x_imu`` if it was given, else just aft of the nose segment (the first
+    joint plus 1 % of the length: the equipment bay below a fairing), or 0.2·L for a one-segment
+    vehicle."""
+    if not hasattr(vehicle, "x_imu_given"):
         return float(vehicle.x_imu)
-    segs = vehicle.segments
-    if len(segs) == 1:
-        return 0.2 * float(vehicle.length)
-    return float(segs[0].length) + STATION_OFFSET * float(vehicle.length)
+    return _core.flight_sensor_station(
+        vehicle._structure, float(vehicle.x_imu) if vehicle.x_imu_given else None
+    )
 
 
 def _typed(name: str, value, cls):
@@ -103,15 +99,12 @@ class FlightParts:
         """The uncoupled slosh frequencies sqrt(a/ℓ)/2π [Hz] at the design thrust (Eq. 9.14)."""
         if not self.slosh:
             return []
-        mass = float(vehicle.mass) + sum(s.mass for s in self.slosh)
-        drag = 0.0 if self.aero is None else self.aero.drag
-        acc = max((self.design_thrust - drag) / mass, 0.0)
-        return [math.sqrt(acc / s.length) / (2 * math.pi) for s in self.slosh]
+        return _core.flight_slosh_frequencies(
+            vehicle._structure, self.design_thrust, list(self.slosh), self.aero
+        )
 
     def min_frequency(self, vehicle, first_mode_hz: float) -> float:
         """The boundary [Hz] between the rigid and slosh poles and the bending modes (Eq. 9.25):
         half the first bending frequency, raised to the geometric mean of the highest slosh
         frequency below it and the first bending frequency."""
-        below = [f for f in self.slosh_frequencies(vehicle) if f < first_mode_hz]
-        lo = 0.5 * first_mode_hz
-        return max(lo, math.sqrt(max(below) * first_mode_hz)) if below else lo
+        return _core.flight_mode_boundary(self.slosh_frequencies(vehicle), float(first_mode_hz))

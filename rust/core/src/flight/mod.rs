@@ -11,6 +11,7 @@
 //! | attitude and rate sensors, blends, the nulling blend | [`sensors`] | Eq. 9.19–9.20 |
 //! | the continuous state space A, B, C, D with named states | [`plant`] | Eq. 9.1–9.4, 9.16–9.18 |
 //! | the plant as the pitch loop's airframe, the rigid pitch of the flight point | [`airframe`] | Eq. 9.21–9.24 |
+//! | the sensor station, slosh frequencies and mode boundary that follow the vehicle | [`defaults`] | Eq. 9.25 |
 //!
 //! Sign conventions (those of the paper's loop): x from the nose, aft positive; θ and every
 //! section rotation ψ nose up positive; a positive engine angle δ gives the vehicle the lateral
@@ -18,6 +19,7 @@
 
 pub mod aero;
 pub mod airframe;
+pub mod defaults;
 pub mod engine;
 pub mod plant;
 pub mod sensors;

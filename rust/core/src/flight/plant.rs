@@ -486,8 +486,8 @@ pub(crate) fn coordinates(
             (len, force_per_rad, None)
         }
     };
-    let total_mass = rb.mass + setup.slosh.iter().map(|s| s.mass).sum::<f64>();
-    let acc = (t - drag) / total_mass;
+    let total_mass = super::defaults::total_mass(rb.mass, setup.slosh);
+    let acc = super::defaults::axial_acceleration(rb.mass, t, drag, setup.slosh);
     if ns > 0 && acc < 0.0 {
         return Err(InputError {
             item: "plant",
