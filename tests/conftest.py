@@ -1,4 +1,5 @@
-"""Shared pytest configuration: a deterministic hypothesis profile for CI."""
+"""Shared pytest configuration: a deterministic hypothesis profile for CI, and every test run in
+a fresh folder of its own."""
 
 import os
 import sys
@@ -13,7 +14,8 @@ if _HERE not in sys.path:
 # shared 2-core machine makes a 120×120 eigvals ~100× slower than one thread.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-from hypothesis import HealthCheck, settings  # noqa: E402 - after the BLAS setting above
+import pytest  # noqa: E402 - after the BLAS setting above
+from hypothesis import HealthCheck, settings  # noqa: E402
 
 settings.register_profile(
     "ci",
@@ -25,6 +27,14 @@ settings.register_profile(
 )
 settings.register_profile("dev", max_examples=60, deadline=None)
 settings.load_profile("ci" if os.environ.get("CI") else os.environ.get("HYPOTHESIS_PROFILE", "dev"))
+
+
+@pytest.fixture(autouse=True)
+def _run_in_a_fresh_folder(tmp_path_factory, monkeypatch):
+    """Every test runs in an empty folder of its own: a relative path a test passes (a hostile
+    ``checkpoint="abc"``, a ``save("map.nc")``) lands there, never in the folder pytest was started
+    from. (Hypothesis's example database was placed when hypothesis was imported, before this.)"""
+    monkeypatch.chdir(tmp_path_factory.mktemp("cwd"))
 
 
 def pytest_terminal_summary(terminalreporter):
