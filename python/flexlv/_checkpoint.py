@@ -26,27 +26,12 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["Checkpoint", "MAX_CHECKPOINT_BYTES", "check_regular"]
+from flexlv._validate import regular_file
+
+__all__ = ["Checkpoint", "MAX_CHECKPOINT_BYTES"]
 
 #: Largest checkpoint file read back (bytes).
 MAX_CHECKPOINT_BYTES = 1 << 32
-
-
-def check_regular(what: str, path: Path, max_bytes: int) -> None:
-    """Nothing if ``path`` does not exist or is a regular file of at most ``max_bytes``; else a
-    ValueError naming ``what`` (a FIFO, a device or a folder is never opened)."""
-    import stat
-
-    try:
-        st = os.stat(path)
-    except FileNotFoundError:
-        return
-    except OSError as exc:
-        raise ValueError(f"{what}: {path}: cannot read it ({exc.strerror})") from None
-    if not stat.S_ISREG(st.st_mode):
-        raise ValueError(f"{what}: {path} is not a regular file (a FIFO, device or folder is not read)")
-    if st.st_size > max_bytes:
-        raise ValueError(f"{what}: {path} has {st.st_size} bytes; allowed: at most {max_bytes}")
 
 
 log = logging.getLogger(__name__)
@@ -92,7 +77,7 @@ class Checkpoint:
         self.header = header
         self.records: list = []
         self.damaged: list[tuple[int, str]] = []
-        check_regular("checkpoint", self.path, MAX_CHECKPOINT_BYTES)
+        regular_file("checkpoint", self.path, MAX_CHECKPOINT_BYTES, missing_ok=True)
         if self.path.exists() and self.path.stat().st_size > 0:
             self._read_existing()
         else:

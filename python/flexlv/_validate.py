@@ -34,6 +34,12 @@ finite=True, scalar=False) -> numpy.ndarray``
     is accepted as a 1-element array).
 ``out_of_range(name, value, allowed) -> ValueError``
     The range error, for rules a caller checks itself (e.g. ``n_monitor <= n_modes``).
+``instance(name, value, cls)``, ``instances(name, items, cls) -> tuple``
+    A flexlv object of class ``cls``, and a sequence of them (a :class:`TypeError` naming
+    ``name``, or ``name[i]`` for the entry that is not one).
+``regular_file(name, path, max_bytes, *, missing_ok=False)``
+    A file to read: a regular file of at most ``max_bytes``, checked without opening it (a
+    folder, FIFO or device is a :class:`ValueError` naming ``name`` and the file).
 
 The older names (``as_finite_float``, ``as_int``, ``as_real``, ``as_real_array``,
 ``as_finite_array``) are the same rules under their former signatures.
@@ -43,6 +49,9 @@ from __future__ import annotations
 
 import math
 import numbers
+import os
+import stat
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -52,6 +61,9 @@ __all__ = [
     "count",
     "real_array",
     "out_of_range",
+    "instance",
+    "instances",
+    "regular_file",
     "as_finite_float",
     "as_int",
     "as_real",
@@ -215,6 +227,39 @@ def real_array(
             what = "a value out of range" if np.isfinite(first) else "a non-finite value"
             raise ValueError(f"{name} has {what} ({quote(first)}); allowed: {rng}")
     return a
+
+
+def instance(name: str, value, cls):
+    """``value`` if it is a ``cls`` (a flexlv class), else a TypeError naming ``name``."""
+    if not isinstance(value, cls):
+        raise TypeError(f"{name} must be a flexlv.{cls.__name__}, got {type(value).__name__}")
+    return value
+
+
+def instances(name: str, items, cls) -> tuple:
+    """The entries of the sequence ``items`` (not a string), each a ``cls``, as a tuple; else a
+    TypeError naming ``name`` (or ``name[i]``, the first entry that is not a ``cls``)."""
+    if isinstance(items, (str, bytes)) or not isinstance(items, Sequence):
+        raise TypeError(f"{name} must be a list of flexlv.{cls.__name__}, got {type(items).__name__}")
+    for i, it in enumerate(items):
+        instance(f"{name}[{i}]", it, cls)
+    return tuple(items)
+
+
+def regular_file(name: str, path, max_bytes: int, *, missing_ok: bool = False) -> None:
+    """Nothing if ``path`` is a regular file of at most ``max_bytes`` bytes (or, with
+    ``missing_ok``, does not exist); else a ValueError naming ``name`` and the file. The file is
+    only looked at (``os.stat``), never opened: a folder, a FIFO or a device cannot block."""
+    try:
+        st = os.stat(path)
+    except OSError as exc:
+        if missing_ok and isinstance(exc, FileNotFoundError):
+            return
+        raise ValueError(f"{name}: {path}: cannot read it ({exc.strerror})") from None
+    if not stat.S_ISREG(st.st_mode):
+        raise ValueError(f"{name}: {path} is not a regular file (a folder, FIFO or device is not read)")
+    if st.st_size > max_bytes:
+        raise ValueError(f"{name}: {path} has {st.st_size} bytes, larger than allowed: at most {max_bytes}")
 
 
 # -- the former names, the same rules -----------------------------------------------------------

@@ -49,8 +49,9 @@ from pathlib import Path
 
 import numpy as np
 
-from flexlv._checkpoint import MAX_CHECKPOINT_BYTES, Checkpoint, check_regular
+from flexlv._checkpoint import MAX_CHECKPOINT_BYTES, Checkpoint
 from flexlv._progress import Progress, check_progress
+from flexlv._validate import regular_file
 
 __all__ = [
     "CHUNK_SECONDS",
@@ -160,7 +161,7 @@ def check_checkpoint(checkpoint) -> Path | None:
     path = Path(checkpoint)
     if path.is_dir():
         raise ValueError(f"checkpoint: {path} is a directory; needs a file path")
-    check_regular("checkpoint", path, MAX_CHECKPOINT_BYTES)
+    regular_file("checkpoint", path, MAX_CHECKPOINT_BYTES, missing_ok=True)
     return path
 
 

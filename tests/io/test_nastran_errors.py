@@ -226,7 +226,7 @@ def test_only_regular_files_of_limited_size(tmp_path, monkeypatch):
             read_vehicle(fifo)  # returns at once: a FIFO is never opened
     p = deck(tmp_path, GOOD)
     monkeypatch.setattr(nastran, "MAX_FILE_BYTES", 50)
-    with pytest.raises(ValueError, match=r"bytes; allowed: <= 50"):
+    with pytest.raises(ValueError, match=r"bytes, larger than allowed: at most 50"):
         read_vehicle(p)
     monkeypatch.undo()
     (tmp_path / "bin.bdf").write_bytes(b"GRID\x00\x01")

@@ -9,6 +9,8 @@ import numbers
 
 import numpy as np
 
+from flexlv import _validate
+
 __all__ = ["real", "integer", "optional_real", "flag", "axes"]
 
 
@@ -23,7 +25,8 @@ def real(
     open_lo: bool = False,
     open_hi: bool = False,
 ) -> float:
-    """``float(value)`` for a real, non-NaN number (finite unless ``allow_inf``) in ``[lo, hi]``.
+    """:func:`flexlv._validate.real` with the range's text always given: ``float(value)`` for a
+    real, non-NaN number (finite unless ``allow_inf``) in ``[lo, hi]``.
 
     Raises
     ------
@@ -33,16 +36,9 @@ def real(
         NaN, infinite (unless allowed) or out of ``[lo, hi]``; the message names ``name`` and
         ``allowed``.
     """
-    if isinstance(value, np.ndarray) and value.ndim == 0:
-        value = value[()]
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
-        raise TypeError(f"{name} must be a real number ({allowed}), got {type(value).__name__} {value!r}")
-    v = float(value)
-    if math.isnan(v) or (math.isinf(v) and not allow_inf):
-        raise ValueError(f"{name} = {v} is not finite; allowed: {allowed}")
-    if v < lo or v > hi or (open_lo and v == lo) or (open_hi and v == hi):
-        raise ValueError(f"{name} = {v:g} is out of range; allowed: {allowed}")
-    return v
+    return _validate.real(
+        name, value, lo, hi, open_lo=open_lo, open_hi=open_hi, allowed=allowed, finite=not allow_inf
+    )
 
 
 def optional_real(name: str, value, **kw) -> float | None:

@@ -13,10 +13,10 @@ rigid and slosh poles and the bending modes) are written here once, each with it
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 from dataclasses import dataclass
 
 from flexlv import _core
+from flexlv._validate import instance, instances
 from flexlv.control.pitch import RigidPitch
 from flexlv.flight.parts import Aerodynamics, Engine, Sensor, SloshMode, TransverseForce
 
@@ -38,21 +38,6 @@ def sensor_station(vehicle) -> float:
     return float(segs[0].length) + STATION_OFFSET * float(vehicle.length)
 
 
-def _typed(name: str, value, cls):
-    if not isinstance(value, cls):
-        raise TypeError(f"{name} must be a flexlv.{cls.__name__}, got {type(value).__name__} {value!r}")
-    return value
-
-
-def _typed_list(name: str, items, cls) -> tuple:
-    if isinstance(items, (str, bytes)) or not isinstance(items, Sequence):
-        raise TypeError(f"{name} must be a list of flexlv.{cls.__name__}, got {type(items).__name__}")
-    for i, it in enumerate(items):
-        if not isinstance(it, cls):
-            raise TypeError(f"{name}[{i}] must be a flexlv.{cls.__name__}, got {type(it).__name__}")
-    return tuple(items)
-
-
 @dataclass(frozen=True, eq=False)
 class FlightParts:
     """The flight parts of one loop, checked: the engine (or the paper's transverse force),
@@ -69,11 +54,11 @@ class FlightParts:
     @classmethod
     def build(cls, engine, transverse_force, slosh, aero, sensors, design_thrust) -> FlightParts:
         if engine is not None:
-            _typed("engine", engine, Engine)
+            instance("engine", engine, Engine)
         if aero is not None:
-            _typed("aero", aero, Aerodynamics)
-        sl = _typed_list("slosh", slosh, SloshMode)
-        se = _typed_list("sensors", sensors, Sensor)
+            instance("aero", aero, Aerodynamics)
+        sl = instances("slosh", slosh, SloshMode)
+        se = instances("sensors", sensors, Sensor)
         kinds = {s.kind for s in se}
         if kinds != {"attitude", "rate"}:
             raise ValueError(

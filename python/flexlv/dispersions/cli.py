@@ -142,23 +142,9 @@ MAX_CONFIG_BYTES = 1 << 20
 def _read_toml(path: Path) -> dict:
     """The TOML table of a regular file of at most ``MAX_CONFIG_BYTES`` (a FIFO, a device or a
     folder is refused without reading it; a longer file without reading it all)."""
-    import stat
+    from flexlv.io.files import read_regular
 
-    try:
-        st = path.stat()
-    except OSError as exc:
-        raise ValueError(f"--config {path}: cannot read it ({exc.strerror})") from None
-    if not stat.S_ISREG(st.st_mode):
-        raise ValueError(f"--config {path}: not a regular file (a FIFO, device or folder is not read)")
-    try:
-        with open(path, "rb") as f:
-            raw = f.read(MAX_CONFIG_BYTES + 1)
-    except OSError as exc:
-        raise ValueError(f"--config {path}: cannot read it ({exc.strerror})") from None
-    if len(raw) > MAX_CONFIG_BYTES:
-        raise ValueError(
-            f"--config {path}: larger than {MAX_CONFIG_BYTES} bytes; allowed: a TOML file up to 1 MiB"
-        )
+    raw = read_regular("--config", path, MAX_CONFIG_BYTES)
     try:
         return tomllib.loads(raw.decode("utf-8"))
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:

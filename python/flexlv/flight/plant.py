@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from flexlv import _core
-from flexlv._validate import as_finite_float, as_int
+from flexlv._validate import as_finite_float, as_int, instance, instances
 from flexlv.dynamics.vehicle import Vehicle, _damping_list
 from flexlv.flight.parts import Actuator, Aerodynamics, Engine, Sensor, SloshMode, TransverseForce
 from flexlv.io.files import as_path
@@ -23,21 +23,6 @@ if TYPE_CHECKING:
     import control
 
 __all__ = ["nulling_blend", "plant", "save_mat"]
-
-
-def _typed(name: str, value, cls):
-    if not isinstance(value, cls):
-        raise TypeError(f"{name} must be a flexlv.{cls.__name__}, got {type(value).__name__}")
-    return value
-
-
-def _typed_list(name: str, items, cls) -> list:
-    if isinstance(items, (str, bytes)) or not isinstance(items, Sequence):
-        raise TypeError(f"{name} must be a list of flexlv.{cls.__name__}, got {type(items).__name__}")
-    for i, it in enumerate(items):
-        if not isinstance(it, cls):
-            raise TypeError(f"{name}[{i}] must be a flexlv.{cls.__name__}, got {type(it).__name__}")
-    return list(items)
 
 
 def plant(
@@ -107,19 +92,19 @@ def plant(
     if engine is not None and transverse_force is not None:
         raise ValueError("plant: give at most one of engine and transverse_force")
     if transverse_force is not None:
-        _typed("transverse_force", transverse_force, TransverseForce)
+        instance("transverse_force", transverse_force, TransverseForce)
     elif engine is None:
         engine = Engine(vehicle.length)
     else:
-        _typed("engine", engine, Engine)
-    act = Actuator.ideal() if actuator is None else _typed("actuator", actuator, Actuator)
-    sl = _typed_list("slosh", slosh, SloshMode)
+        instance("engine", engine, Engine)
+    act = Actuator.ideal() if actuator is None else instance("actuator", actuator, Actuator)
+    sl = instances("slosh", slosh, SloshMode)
     if aero is not None:
-        _typed("aero", aero, Aerodynamics)
+        instance("aero", aero, Aerodynamics)
     se = (
         [Sensor("attitude", vehicle.x_imu), Sensor("rate", vehicle.x_imu)]
         if sensors is None
-        else _typed_list("sensors", sensors, Sensor)
+        else instances("sensors", sensors, Sensor)
     )
     n = as_int("n_modes", n_modes, 0, 100)
     ritz = vehicle.model(n)._core if n > 0 else None
@@ -210,7 +195,7 @@ def nulling_blend(vehicle: Vehicle, sensors: Sequence[Sensor], mode: int = 1, n_
     """
     if not isinstance(vehicle, Vehicle):
         raise TypeError(f"vehicle must be a flexlv.Vehicle, got {type(vehicle).__name__}")
-    se = _typed_list("sensors", sensors, Sensor)
+    se = instances("sensors", sensors, Sensor)
     k = as_int("mode", mode, 1, 100)
     model = vehicle.model(max(as_int("n_modes", n_modes, 1, 100), k))
     w = np.zeros(len(se))

@@ -13,6 +13,8 @@ import os
 import stat
 from pathlib import Path
 
+from flexlv._validate import regular_file
+
 __all__ = ["as_path", "read_regular"]
 
 
@@ -46,30 +48,20 @@ def read_regular(name: str, path: Path, max_bytes: int) -> bytes:
         Naming ``name`` and the file: it does not exist or cannot be read, is not a regular file
         (folder, FIFO, device), or is larger than ``max_bytes``.
     """
-    shown = str(path)
-    try:
-        st = os.stat(path)
-    except OSError as e:
-        raise ValueError(f"{name}: cannot read {shown!r} ({e.strerror})") from None
-    if not stat.S_ISREG(st.st_mode):
-        raise ValueError(f"{name}: {shown!r} is not a regular file (a folder, FIFO or device is not read)")
-    if st.st_size > max_bytes:
-        raise ValueError(f"{name}: {shown!r} is {st.st_size} bytes; allowed: <= {max_bytes}")
+    regular_file(name, path, max_bytes)
     try:
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
     except OSError as e:
-        raise ValueError(f"{name}: cannot read {shown!r} ({e.strerror})") from None
+        raise ValueError(f"{name}: {path}: cannot read it ({e.strerror})") from None
     try:
         if not stat.S_ISREG(os.fstat(fd).st_mode):  # swapped since the stat above
-            raise ValueError(
-                f"{name}: {shown!r} is not a regular file (a folder, FIFO or device is not read)"
-            )
+            raise ValueError(f"{name}: {path} is not a regular file (it was swapped since it was checked)")
         with os.fdopen(fd, "rb", closefd=False) as f:
             data = f.read(max_bytes + 1)
     except OSError as e:
-        raise ValueError(f"{name}: cannot read {shown!r} ({e.strerror})") from None
+        raise ValueError(f"{name}: {path}: cannot read it ({e.strerror})") from None
     finally:
         os.close(fd)
     if len(data) > max_bytes:
-        raise ValueError(f"{name}: {shown!r} is larger than {max_bytes} bytes")
+        raise ValueError(f"{name}: {path} is larger than allowed: at most {max_bytes} bytes")
     return data

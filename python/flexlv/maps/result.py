@@ -30,7 +30,7 @@ import numpy as np
 
 import flexlv
 from flexlv import _core
-from flexlv._validate import as_finite_float, as_int
+from flexlv._validate import as_finite_float, as_int, regular_file
 from flexlv.dynamics.direction_control import DirectionControl
 from flexlv.maps._plot import TYPE_ORDER as _TYPE_ORDER  # matplotlib is imported lazily there
 from flexlv.maps.paths import (
@@ -720,16 +720,7 @@ def check_map_file(path) -> Path:
     """``Path(path)`` if it is a regular file of at most :data:`MAX_MAP_FILE_BYTES` (checked
     without opening it); else a ValueError naming it."""
     p = Path(path)
-    try:
-        st = p.stat()
-    except OSError as exc:
-        raise ValueError(f"path: {path}: cannot read it ({exc.strerror})") from None
-    import stat
-
-    if not stat.S_ISREG(st.st_mode):
-        raise ValueError(f"path: {path} is not a regular file (a FIFO, device or folder is not read)")
-    if st.st_size > MAX_MAP_FILE_BYTES:
-        raise ValueError(f"path: {path} has {st.st_size} bytes; allowed: at most {MAX_MAP_FILE_BYTES}")
+    regular_file("path", p, MAX_MAP_FILE_BYTES)
     return p
 
 
