@@ -26,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
+from flexlv._core import __version__
 from flexlv._validate import regular_file
 
 __all__ = ["Checkpoint", "MAX_CHECKPOINT_BYTES"]
@@ -62,7 +63,8 @@ class Checkpoint:
         The checkpoint file (created if missing).
     header : dict
         JSON-serialisable description of the computation (its ``"key"`` entry identifies the
-        arguments). An existing file written for a different key raises ``ValueError``.
+        arguments), written with the flexlv version that wrote it (``"flexlv_version"``, added
+        here). An existing file written for a different key raises ``ValueError``.
 
     Attributes
     ----------
@@ -74,7 +76,7 @@ class Checkpoint:
 
     def __init__(self, path, header: dict):
         self.path = Path(path)
-        self.header = header
+        self.header = {**header, "flexlv_version": __version__}
         self.records: list = []
         self.damaged: list[tuple[int, str]] = []
         regular_file("checkpoint", self.path, MAX_CHECKPOINT_BYTES, missing_ok=True)

@@ -391,7 +391,6 @@ def dispersions(
         task, a raising ``progress``) is re-raised after the running chunks finished and every
         finished chunk was checkpointed.
     """
-    import flexlv
     from flexlv import _core
 
     spec = loop_spec(loop)
@@ -436,7 +435,6 @@ def dispersions(
         "key": _key(spec, targets, names, factors, p0, nt, t_end),
         "shape": [n, int(p0.size), len(nt)],
         "n_modes": spec["loop"]["n_modes"],
-        "flexlv_version": flexlv.__version__,
         "kind": "dispersions",
     }
     started = time.perf_counter()

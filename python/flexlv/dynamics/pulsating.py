@@ -30,7 +30,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-import flexlv
 from flexlv import _core
 from flexlv._progress import check_progress
 from flexlv._validate import as_finite_array, as_finite_float, as_int, real_array
@@ -520,7 +519,7 @@ def pulsating_stability_chart(
         executor=executor,
         progress=progress,
         checkpoint=ckpt,
-        header={"key": key, "kind": "pulsating chart", "flexlv_version": flexlv.__version__},
+        header={"key": key, "kind": "pulsating chart"},
         chunk_size=cs,
         max_chunk=256,
         unit="point",

@@ -40,14 +40,13 @@ from flexlv._validate import as_finite_float, as_int, as_real_array
 from flexlv._work import (
     CHUNK_SECONDS,
     DEFAULT_CHUNK_SIZE,
-    GridWork,
     check_checkpoint,
     check_executor,
     run_grid,
 )
 from flexlv.maps.paths import PAPER_AXES
 from flexlv.maps.result import MapConvergence, StabilityMap
-from flexlv.maps.vehicle_grid import kinds_of, record_values_problem
+from flexlv.maps.vehicle_grid import kinds_of, map_header, map_of, map_work
 from flexlv.structure.beam import FrequencySweep, JointedBeam, _monitored, critical_force_points
 
 __all__ = [
@@ -230,27 +229,13 @@ def stability_map(
     def arguments(s: int, e: int) -> tuple:
         return L[s:e].copy(), R[s:e].copy(), S[s:e].copy(), n, nm
 
-    work = GridWork(
-        compute=compute_chunk,  # looked up now, so that a replaced compute_chunk is used
-        arguments=arguments,
-        total=total,
-        fields=_FIELD_DTYPES,
-        fill=_FILL,
-        check=lambda arrays: record_values_problem(arrays, n),
-    )
-    header = {
-        "key": _map_key(a1, ar, as_, n, nm),
-        "shape": list(shape),
-        "n_modes": n,
-        "n_monitor": nm,
-        "flexlv_version": flexlv.__version__,
-    }
     run = run_grid(
-        work,
+        # compute_chunk looked up now, so that a replaced compute_chunk is used
+        map_work(compute_chunk, arguments, total, _FIELD_DTYPES, _FILL, n),
         executor=executor,
         progress=progress,
         checkpoint=ckpt_path,
-        header=header,
+        header=map_header(_map_key(a1, ar, as_, n, nm), shape, n, nm),
         chunk_size=cs,
         max_chunk=DEFAULT_CHUNK_SIZE * 16,
         unit="config",
@@ -260,25 +245,19 @@ def stability_map(
     kind = kinds_of(out["kind"])
     found = (kind == "flutter") | (kind == "divergence")
     failed = kind == "failed"
-    thrust = np.where(failed, np.nan, out["p0"])
-    frequency = np.where(found, out["frequency"], np.nan)
-    thrust_max = np.where(failed, np.nan, _core.DEFAULT_P0_MAX)
-    return StabilityMap(
+    return map_of(
+        run,
+        shape,
+        kind,
+        thrust=np.where(failed, np.nan, out["p0"]),
+        frequency=np.where(found, out["frequency"], np.nan),
+        thrust_max=np.where(failed, np.nan, _core.DEFAULT_P0_MAX),
         names=PAPER_AXES,
         values=(a1, ar, as_),
-        thrust=thrust.reshape(shape),
-        kind=kind.reshape(shape),
-        modes=np.stack([out["mode_a"], out["mode_b"]], axis=-1).astype(np.int64).reshape(shape + (2,)),
-        frequency=frequency.reshape(shape),
-        thrust_max=thrust_max.reshape(shape),
-        error=out["error"].reshape(shape),
         n_modes=n,
         n_monitor=nm,
         thrust_unit="EI/L^2",
         frequency_unit="omega_1(0)",
-        resumed=run.resumed,
-        computed=run.computed,
-        checkpoint_dropped=run.dropped,
     )
 
 

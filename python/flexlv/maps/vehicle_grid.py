@@ -49,7 +49,7 @@ import flexlv
 from flexlv import _core
 from flexlv._progress import check_progress
 from flexlv._validate import as_finite_float, as_int
-from flexlv._work import DEFAULT_CHUNK_SIZE, GridWork, check_checkpoint, check_executor, run_grid
+from flexlv._work import DEFAULT_CHUNK_SIZE, GridRun, GridWork, check_checkpoint, check_executor, run_grid
 from flexlv.dynamics.direction_control import DirectionControl
 from flexlv.dynamics.vehicle import Joint, PointMass, Segment, Vehicle, _damping_list
 from flexlv.maps.paths import CONTROL_AXES, UNITS, Path_, parse_path, path_name, structure_json, vehicle_of
@@ -281,6 +281,44 @@ def record_values_problem(arrays: dict, n_modes: int) -> str | None:
     return None
 
 
+def map_work(compute, arguments, total: int, fields: dict, fill: dict, n: int) -> GridWork:
+    """The work of a stability map of ``total`` points (either kind): ``compute(*arguments(start,
+    stop))`` per chunk, its checkpoint records checked by :func:`record_values_problem`."""
+    return GridWork(
+        compute=compute,
+        arguments=arguments,
+        total=total,
+        fields=fields,
+        fill=fill,
+        check=lambda arrays: record_values_problem(arrays, n),
+    )
+
+
+def map_header(key: str, shape: tuple, n: int, nm: int) -> dict:
+    """The checkpoint header of a stability map: the key of its arguments, its shape and sizes."""
+    return {"key": key, "shape": list(shape), "n_modes": n, "n_monitor": nm}
+
+
+def map_of(
+    run: GridRun, shape: tuple, kind: np.ndarray, *, thrust, frequency, thrust_max, **meta
+) -> StabilityMap:
+    """The :class:`StabilityMap` of a finished map ``run``: its per-point arrays (``kind`` and the
+    three given ones already decoded) on the grid's ``shape``; ``meta``, the map's other fields."""
+    a = run.arrays
+    return StabilityMap(
+        thrust=thrust.reshape(shape),
+        kind=kind.reshape(shape),
+        modes=np.stack([a["mode_a"], a["mode_b"]], axis=-1).astype(np.int64).reshape(shape + (2,)),
+        frequency=frequency.reshape(shape),
+        thrust_max=thrust_max.reshape(shape),
+        error=a["error"].reshape(shape),
+        resumed=run.resumed,
+        computed=run.computed,
+        checkpoint_dropped=run.dropped,
+        **meta,
+    )
+
+
 def kinds_of(codes: np.ndarray) -> np.ndarray:
     """The outcome names of the core's codes (unknown codes: "failed")."""
     kind = np.full(codes.shape, "failed", dtype=object)
@@ -391,27 +429,13 @@ def vehicle_stability_map(
     def arguments(s: int, e: int) -> tuple:
         return structure, paths, tuple(c[s:e].copy() for c in columns), n, nm, zeta, pm, law
 
-    work = GridWork(
-        compute=compute_vehicle_chunk,  # looked up now, so that a replaced one is used
-        arguments=arguments,
-        total=total,
-        fields=_FIELD_DTYPES,
-        fill=_FILL,
-        check=lambda arrays: record_values_problem(arrays, n),
-    )
-    header = {
-        "key": _map_key(structure, names, values, n, nm, zeta, pm, law),
-        "shape": list(shape),
-        "n_modes": n,
-        "n_monitor": nm,
-        "flexlv_version": flexlv.__version__,
-    }
     run = run_grid(
-        work,
+        # compute_vehicle_chunk looked up now, so that a replaced one is used
+        map_work(compute_vehicle_chunk, arguments, total, _FIELD_DTYPES, _FILL, n),
         executor=executor,
         progress=progress,
         checkpoint=ckpt_path,
-        header=header,
+        header=map_header(_map_key(structure, names, values, n, nm, zeta, pm, law), shape, n, nm),
         chunk_size=cs,
         max_chunk=DEFAULT_CHUNK_SIZE,
         unit="point",
@@ -419,22 +443,18 @@ def vehicle_stability_map(
     )
     a = run.arrays
     kind = kinds_of(a["kind"])
-    thrust = np.where(kind == "failed", np.nan, a["thrust"])
-    return StabilityMap(
+    return map_of(
+        run,
+        shape,
+        kind,
+        thrust=np.where(kind == "failed", np.nan, a["thrust"]),
+        frequency=a["frequency"],
+        thrust_max=a["thrust_max"],
         names=names,
         values=values,
-        thrust=thrust.reshape(shape),
-        kind=kind.reshape(shape),
-        modes=np.stack([a["mode_a"], a["mode_b"]], axis=-1).astype(np.int64).reshape(shape + (2,)),
-        frequency=a["frequency"].reshape(shape),
-        thrust_max=a["thrust_max"].reshape(shape),
-        error=a["error"].reshape(shape),
         n_modes=n,
         n_monitor=nm,
         damping=None if zeta is None else tuple(zeta),
         vehicle=vehicle,
-        resumed=run.resumed,
-        computed=run.computed,
-        checkpoint_dropped=run.dropped,
         control=control,
     )
