@@ -20,7 +20,9 @@ it to ``build/fault_campaign.md`` (see ``tests/conftest.py``), and
     def test_jointed_beam_l1(v):
         call("JointedBeam", flexlv.JointedBeam, "l1", dict(l1=0.2, kr=3000.0, ks=3000.0), v)
 
-``call(entry, fn, name, valid_kwargs, value)`` calls ``fn(**{**valid_kwargs, name: value})``.
+``call(entry, fn, name, valid_kwargs, value)`` calls ``fn(**{**valid_kwargs, name: value})``; an
+:class:`Entry` holds ``entry, fn, valid_kwargs, check`` once for the tests of one entry point
+(``CHART.each(("thrust", "tol"), v)`` calls :func:`call` for each name).
 For a parameter that is reached as ``segments[2].ei`` pass ``name="segments[2].ei"`` together
 with a ``build`` function that makes the call: ``call(entry, build, name, None, value)`` calls
 ``build(value)`` and expects ``name`` in the message.
@@ -36,7 +38,8 @@ import json
 import math
 import os
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -51,8 +54,12 @@ __all__ = [
     "bad_counts",
     "bad_values",
     "CLASSES",
+    "Entry",
+    "cases",
     "Hang",
+    "NEVER_READ",
     "call",
+    "file_call",
     "classified",
     "hostile_files",
     "markdown",
@@ -239,6 +246,37 @@ def call(
     return outcome
 
 
+@dataclass(frozen=True)
+class Entry:
+    """One entry point of the campaign: its name in the table, the callable, the valid keyword
+    arguments the hostile value is set into (``None``: ``fn`` takes the value alone, see
+    :func:`call`) and the check of a result."""
+
+    entry: str
+    fn: Callable[..., Any]
+    valid_kwargs: dict[str, Any] | None
+    check: Callable[[Any], None] = assert_finite
+
+    def __call__(self, name: str, value: Any) -> str:
+        """:func:`call` with parameter ``name`` set to ``value``: the outcome."""
+        return call(self.entry, self.fn, name, self.valid_kwargs, value, check=self.check)
+
+    def each(self, names: Iterable[str], value: Any) -> list[str]:
+        """:func:`call` for each parameter of ``names`` in turn set to ``value``: the outcomes."""
+        return [self(name, value) for name in names]
+
+
+def cases(*rows: tuple[Entry, st.SearchStrategy, tuple[str, ...]]):
+    """The rows ``(entry, values, names)`` as a ``pytest.mark.parametrize`` of a test taking
+    ``entry, values, names`` and hypothesis's ``data``, which calls ``entry.each(names,
+    data.draw(values))``: every name of a row gets the same hostile values."""
+    import pytest
+
+    return pytest.mark.parametrize(
+        ("entry", "values", "names"), rows, ids=[f"{e.entry}-{names[0]}" for e, _, names in rows]
+    )
+
+
 class Hang(AssertionError):
     """A call still running after its time (:func:`no_hang`): the class "hang"."""
 
@@ -268,6 +306,30 @@ def no_hang(fn: Callable[..., Any], *args: Any, timeout: float = HANG_SECONDS, *
     if "error" in out:
         raise out["error"]
     return out.get("result")
+
+
+#: The hostile files of :func:`hostile_files` that no reader may accept, whatever its format: not
+#: a regular file, or larger than any reader reads.
+NEVER_READ = frozenset(
+    {"a_folder", "fifo", "dev_zero", "link_to_zero", "link_to_fifo", "sparse_10GB", "big_30MB"}
+)
+
+
+def file_call(
+    entry: str, fn: Callable[[Path], Any], path: Path, check: Callable[[Any], None], line: int | None = None
+) -> str:
+    """:func:`call` of ``fn(path)`` under the hang guard (:func:`no_hang`), the parameter being
+    the file's name: a sane result, or an error naming the file; a refusal of a fault on one
+    ``line`` must be a ValueError naming that line. The outcome."""
+    outcome = call(entry, lambda p: no_hang(fn, p), path.name, None, path, check=check)
+    if outcome != "result" and line is not None:
+        try:
+            no_hang(fn, path)
+        except ValueError as exc:
+            assert f"line {line}" in str(exc), f"{entry}({path.name}): {exc} does not name line {line}"
+        else:
+            raise AssertionError(f"{entry}({path.name}): refused once, then read")
+    return outcome
 
 
 def hostile_files(

@@ -13,7 +13,16 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import flexlv
-from fault_campaign import assert_finite, bad_arrays, bad_counts, bad_values, call, hostile_files, no_hang
+from fault_campaign import (
+    NEVER_READ,
+    assert_finite,
+    bad_arrays,
+    bad_counts,
+    bad_values,
+    call,
+    file_call,
+    hostile_files,
+)
 from flexlv.ascent import Ascent, Tank, dry_structure, example_ascent_table, vehicle_with_propellant
 
 STRUCTURE = flexlv.Vehicle(
@@ -183,6 +192,10 @@ def _csv_with_cell(good: bytes, value: str) -> bytes:
     return "\n".join(lines).encode("utf-8")
 
 
+def _from_csv(path):
+    return Ascent.from_csv(path, STRUCTURE, TANKS)
+
+
 def test_from_csv_hostile_files(tmp_path):
     good = ASCENT.to_csv(tmp_path / "good.csv").read_bytes()
     files = hostile_files(tmp_path / "h", good, lambda v: _csv_with_cell(good, v))
@@ -206,28 +219,9 @@ def test_from_csv_hostile_files(tmp_path):
         lines[f"field_{v}"] = 3
     refused = set()
     for what, path in files.items():
-        outcome = call(
-            "ascent.Ascent.from_csv",
-            lambda p: no_hang(Ascent.from_csv, p, STRUCTURE, TANKS),
-            path.name,
-            None,
-            path,
-            check=_ascent_sane,
-        )
-        if outcome != "result":
+        if file_call("ascent.Ascent.from_csv", _from_csv, path, _ascent_sane, lines.get(what)) != "result":
             refused.add(what)
-            if lines.get(what):
-                with pytest.raises(ValueError, match=f"line {lines[what]}"):
-                    no_hang(Ascent.from_csv, path, STRUCTURE, TANKS)
-    assert {
-        "a_folder",
-        "fifo",
-        "dev_zero",
-        "link_to_zero",
-        "link_to_fifo",
-        "sparse_10GB",
-        "big_30MB",
-    } <= refused
+    assert NEVER_READ <= refused
     assert {"garbage", "utf16", "bad_utf8", "field_nan", "field_inf", "huge_cell", "nul_in_cell"} <= refused
 
 

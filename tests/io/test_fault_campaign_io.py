@@ -16,7 +16,16 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import flexlv
-from fault_campaign import assert_finite, bad_arrays, bad_counts, bad_values, call, hostile_files, no_hang
+from fault_campaign import (
+    NEVER_READ,
+    assert_finite,
+    bad_arrays,
+    bad_counts,
+    bad_values,
+    call,
+    file_call,
+    hostile_files,
+)
 from flexlv.io import (
     parse_real,
     read_bulk,
@@ -159,23 +168,6 @@ def test_parse_real_message_names_the_text():
 
 
 # -- hostile files ---------------------------------------------------------------------------------
-def _file_call(entry: str, fn, path: Path, check, line: int | None = None) -> str:
-    """``fn(path)`` under the hang guard: a sane result, or a ValueError naming the file (and
-    ``line`` when the fault is on one line)."""
-    name = path.name
-
-    def guarded(p):
-        return no_hang(fn, p)
-
-    outcome = call(entry, guarded, name, None, path, check=check)
-    if outcome != "result" and line is not None:
-        try:
-            no_hang(fn, path)
-        except ValueError as exc:
-            assert f"line {line}" in str(exc), f"{entry}({name}): {exc} does not name line {line}"
-    return outcome
-
-
 def _bulk_with_field(good: bytes, value: str) -> bytes:
     """The deck with the x of its first GRID replaced by ``value`` (small or large field)."""
     lines = good.decode("latin-1").split("\n")
@@ -222,22 +214,14 @@ def test_bulk_readers_hostile_files(run, tmp_path):
     refused = set()
     for what, path in files.items():
         if (
-            _file_call(
+            file_call(
                 "io.read_vehicle", lambda p: read_vehicle(p, x_imu=2.5), path, _vehicle_sane, lines.get(what)
             )
             != "result"
         ):
             refused.add(what)
-        _file_call("io.read_bulk", read_bulk, path, lambda b: None)
-    assert {
-        "a_folder",
-        "fifo",
-        "dev_zero",
-        "link_to_zero",
-        "link_to_fifo",
-        "sparse_10GB",
-        "big_30MB",
-    } <= refused
+        file_call("io.read_bulk", read_bulk, path, lambda b: None)
+    assert NEVER_READ <= refused
     assert {
         "loop_a.bdf",
         "self.bdf",
@@ -276,20 +260,20 @@ def test_results_readers_hostile_files(run, tmp_path):
     files["mode_huge"] = tmp_path / "mode_huge"
     refused = set()
     for what, path in files.items():
-        o1 = _file_call("io.read_punch", read_punch, path, lambda e: assert_finite(np.asarray(e.eigenvalues)))
-        o2 = _file_call(
+        o1 = file_call("io.read_punch", read_punch, path, lambda e: assert_finite(np.asarray(e.eigenvalues)))
+        o2 = file_call(
             "io.read_modal_vehicle",
             lambda p: read_modal_vehicle(run["bdf"], results=p, x_imu=2.5),
             path,
             _modal_sane,
         )
-        o3 = _file_call(
+        o3 = file_call(
             "io.read_f06_eigenvalues",
             read_f06_eigenvalues,
             path,
             lambda t: assert_finite(np.asarray(t.eigenvalues)),
         )
-        o4 = _file_call(
+        o4 = file_call(
             "io.read_modal_vehicle",
             lambda p: read_modal_vehicle(run["bdf"], results=run["pch"], eigenvalue_table=p, x_imu=2.5),
             path,
@@ -298,15 +282,8 @@ def test_results_readers_hostile_files(run, tmp_path):
         if "result" not in (o1, o2):
             refused.add(what)
         assert o3 != "result" and o4 != "result", f"{what} read as an eigenvalue table"
-    assert {
-        "a_folder",
-        "fifo",
-        "dev_zero",
-        "link_to_zero",
-        "link_to_fifo",
-        "sparse_10GB",
-        "garbage",
-    } <= refused
+    # 30 MB is within the results readers' limit (a punch file of a large model): read or refused
+    assert (NEVER_READ - {"big_30MB"}) | {"garbage"} <= refused
     assert {"eig_NAN", "eig_INF", "field_nan", "field_inf"} <= refused
 
 
@@ -315,7 +292,7 @@ def test_modal_vehicle_bulk_hostile_files(run, tmp_path):
     good = run["bdf"].read_bytes()
     files = hostile_files(tmp_path, good)
     for path in files.values():
-        _file_call(
+        file_call(
             "io.read_modal_vehicle",
             lambda p: read_modal_vehicle(p, results=run["pch"], x_imu=2.5),
             path,

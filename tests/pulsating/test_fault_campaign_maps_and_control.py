@@ -7,9 +7,10 @@ import math
 
 import numpy as np
 from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 import flexlv
-from fault_campaign import bad_arrays, bad_counts, bad_values, call
+from fault_campaign import Entry, bad_arrays, bad_counts, bad_values, cases
 
 V = flexlv.Vehicle.paper_example()
 CRIT = V.critical_thrust()
@@ -39,86 +40,56 @@ def _critical_sane(c) -> None:
     assert (c.kind == "none" and math.isinf(c.thrust)) or (math.isfinite(c.thrust) and c.thrust > 0)
 
 
-@FAST
-@given(v=bad_values())
-def test_direction_control_map_scalars(v):
-    kw = {"vehicle": V, "gains": [0.5], "sensor_x": [20.0], "n_modes": 2, "n_monitor": 2}
-    for name in ("gains", "sensor_x", "p0_max", "damping"):
-        call("direction_control_map", flexlv.direction_control_map, name, kw, v, check=_map_sane)
-
-
-@FAST
-@given(v=bad_arrays())
-def test_direction_control_map_arrays(v):
-    kw = {"vehicle": V, "gains": [0.5], "sensor_x": [20.0], "n_modes": 2, "n_monitor": 2}
-    for name in ("gains", "sensor_x"):
-        call("direction_control_map", flexlv.direction_control_map, name, kw, v, check=_map_sane)
-
-
-@FAST
-@given(v=bad_counts())
-def test_direction_control_map_counts(v):
-    kw = {"vehicle": V, "gains": [0.5], "sensor_x": [20.0], "n_modes": 2, "n_monitor": 2}
-    for name in ("n_modes", "n_monitor"):
-        call("direction_control_map", flexlv.direction_control_map, name, kw, v, check=_map_sane)
-
-
-@FAST
-@given(v=bad_values(allow_huge=False))
-def test_pulsating_stability_chart_scalars(v):
-    kw = {
+MAP = Entry(
+    "direction_control_map",
+    flexlv.direction_control_map,
+    {"vehicle": V, "gains": [0.5], "sensor_x": [20.0], "n_modes": 2, "n_monitor": 2},
+    check=_map_sane,
+)
+CHART = Entry(
+    "pulsating_stability_chart",
+    flexlv.pulsating_stability_chart,
+    {
         "vehicle": V,
         "thrust": T0,
         "amplitudes": [0.0],
         "frequencies": [120.0],
         "n_modes": 2,
         "progress": False,
-    }
-    for name in ("thrust", "amplitudes", "frequencies", "tol", "damping", "chunk_size"):
-        call("pulsating_stability_chart", flexlv.pulsating_stability_chart, name, kw, v, check=_chart_sane)
+    },
+    check=_chart_sane,
+)
+CRITICAL = "Vehicle.critical_thrust(control)"
 
 
 @FAST
-@given(v=bad_arrays())
-def test_pulsating_stability_chart_arrays(v):
-    kw = {
-        "vehicle": V,
-        "thrust": T0,
-        "amplitudes": [0.0],
-        "frequencies": [120.0],
-        "n_modes": 2,
-        "progress": False,
-    }
-    for name in ("amplitudes", "frequencies"):
-        call("pulsating_stability_chart", flexlv.pulsating_stability_chart, name, kw, v, check=_chart_sane)
-
-
-@FAST
-@given(v=bad_values())
-def test_pulsating_stability_chart_other_arguments(v):
-    kw = {
-        "vehicle": V,
-        "thrust": T0,
-        "amplitudes": [0.0],
-        "frequencies": [120.0],
-        "n_modes": 2,
-        "progress": False,
-    }
-    for name in ("control", "executor", "progress", "checkpoint", "vehicle"):
-        call("pulsating_stability_chart", flexlv.pulsating_stability_chart, name, kw, v, check=_chart_sane)
-
-
-@FAST
-@given(v=bad_values())
-def test_vehicle_critical_thrust_with_control(v):
-    kw = {"n_modes": 4, "control": CONTROL}
-    for name in ("p0_max", "rel_tol", "damping", "control"):
-        call("Vehicle.critical_thrust(control)", V.critical_thrust, name, kw, v, check=_critical_sane)
-
-
-@FAST
-@given(v=bad_counts())
-def test_vehicle_critical_thrust_with_control_counts(v):
-    kw = {"n_modes": 4, "n_monitor": 2, "control": CONTROL}
-    for name in ("n_modes", "n_monitor"):
-        call("Vehicle.critical_thrust(control)", V.critical_thrust, name, kw, v, check=_critical_sane)
+@cases(
+    (MAP, bad_values(), ("gains", "sensor_x", "p0_max", "damping")),
+    (MAP, bad_arrays(), ("gains", "sensor_x")),
+    (MAP, bad_counts(), ("n_modes", "n_monitor")),
+    (
+        CHART,
+        bad_values(allow_huge=False),
+        ("thrust", "amplitudes", "frequencies", "tol", "damping", "chunk_size"),
+    ),
+    (CHART, bad_arrays(), ("amplitudes", "frequencies")),
+    (CHART, bad_values(), ("control", "executor", "progress", "checkpoint", "vehicle")),
+    (
+        Entry(CRITICAL, V.critical_thrust, {"n_modes": 4, "control": CONTROL}, check=_critical_sane),
+        bad_values(),
+        ("p0_max", "rel_tol", "damping", "control"),
+    ),
+    (
+        Entry(
+            CRITICAL,
+            V.critical_thrust,
+            {"n_modes": 4, "n_monitor": 2, "control": CONTROL},
+            check=_critical_sane,
+        ),
+        bad_counts(),
+        ("n_modes", "n_monitor"),
+    ),
+)
+@given(data=st.data())
+def test_hostile_values(entry, values, names, data):
+    entry.each(names, data.draw(values))
