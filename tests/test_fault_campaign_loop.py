@@ -14,32 +14,17 @@ from hypothesis import strategies as st
 
 import flexlv
 from fault_campaign import assert_finite, bad_arrays, bad_counts, bad_values, call
+from flexlv.control.loop import SETTINGS
 
 VEHICLE = flexlv.Vehicle.paper_example()
 LOOP = flexlv.PitchLoop(VEHICLE)
 S = VEHICLE.force_scale
 P0 = 90.0 * S
 
-LOOP_PARAMS = [
-    "damping",
-    "x_imu",
-    "x_force",
-    "fs",
+#: Every real-valued setting of the loop (the counts apart), and the bandwidth design's two.
+LOOP_PARAMS = [n for n in SETTINGS if n not in ("n_modes", "delay_samples")] + [
     "bandwidth",
     "bandwidth_damping",
-    "kp",
-    "kd",
-    "ki",
-    "tau",
-    "rate_limit",
-    "deflection_limit",
-    "rolloff_hz",
-    "rolloff_damping",
-    "notch_bandwidth",
-    "notch_f0",
-    "forgetting",
-    "force_per_rad",
-    "divergence_bound",
 ]
 
 

@@ -12,17 +12,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+import fault_campaign
 import flexlv
-from fault_campaign import (
-    NEVER_READ,
-    assert_finite,
-    bad_arrays,
-    bad_counts,
-    bad_values,
-    call,
-    file_call,
-    hostile_files,
-)
+from fault_campaign import assert_finite, bad_arrays, bad_counts, bad_values, call
 from flexlv.ascent import Ascent, Tank, dry_structure, example_ascent_table, vehicle_with_propellant
 
 STRUCTURE = flexlv.Vehicle(
@@ -198,7 +190,7 @@ def _from_csv(path):
 
 def test_from_csv_hostile_files(tmp_path):
     good = ASCENT.to_csv(tmp_path / "good.csv").read_bytes()
-    files = hostile_files(tmp_path / "h", good, lambda v: _csv_with_cell(good, v))
+    files = fault_campaign.hostile_files(tmp_path / "h", good, lambda v: _csv_with_cell(good, v))
     lines = {}
     text = good.decode().splitlines()
     for what, content, line in [
@@ -219,9 +211,12 @@ def test_from_csv_hostile_files(tmp_path):
         lines[f"field_{v}"] = 3
     refused = set()
     for what, path in files.items():
-        if file_call("ascent.Ascent.from_csv", _from_csv, path, _ascent_sane, lines.get(what)) != "result":
+        if (
+            fault_campaign.file_call("ascent.Ascent.from_csv", _from_csv, path, _ascent_sane, lines.get(what))
+            != "result"
+        ):
             refused.add(what)
-    assert NEVER_READ <= refused
+    assert fault_campaign.NEVER_READ <= refused
     assert {"garbage", "utf16", "bad_utf8", "field_nan", "field_inf", "huge_cell", "nul_in_cell"} <= refused
 
 

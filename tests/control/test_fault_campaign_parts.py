@@ -11,19 +11,7 @@ from hypothesis import HealthCheck, given, settings
 
 import flexlv
 from fault_campaign import bad_counts, bad_values, call
-from flexlv.control import (
-    FROM_VEHICLE,
-    Actuator,
-    BandwidthDesign,
-    Estimator,
-    FilterChain,
-    Imu,
-    Notch,
-    PDController,
-    Rolloff,
-    SecondOrderActuator,
-    TailForce,
-)
+from flexlv import control
 from test_fault_campaign_loop import _margins_sane
 
 FAST = settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
@@ -32,19 +20,19 @@ P0 = 0.5 * LOOP.critical_thrust()
 
 #: Each part with valid keyword arguments and its numeric fields.
 PARTS = {
-    "PDController": (PDController, {"kp": 2.0, "kd": 0.5}, ["kp", "kd", "ki", "delay_samples"]),
-    "BandwidthDesign": (BandwidthDesign, {}, ["bandwidth", "damping", "ki", "delay_samples"]),
-    "Actuator": (Actuator, {}, ["tau", "rate_limit", "deflection_limit"]),
+    "PDController": (control.PDController, {"kp": 2.0, "kd": 0.5}, ["kp", "kd", "ki", "delay_samples"]),
+    "BandwidthDesign": (control.BandwidthDesign, {}, ["bandwidth", "damping", "ki", "delay_samples"]),
+    "Actuator": (control.Actuator, {}, ["tau", "rate_limit", "deflection_limit"]),
     "SecondOrderActuator": (
-        SecondOrderActuator,
+        control.SecondOrderActuator,
         {"frequency": 20.0},
         ["frequency", "damping", "rate_limit", "deflection_limit"],
     ),
-    "Imu": (Imu, {}, ["x"]),
-    "TailForce": (TailForce, {}, ["force_per_rad", "x"]),
-    "Rolloff": (Rolloff, {}, ["frequency", "damping"]),
-    "Estimator": (Estimator, {}, ["band_low", "band_high", "highpass", "observer", "hold_level"]),
-    "Notch": (Notch, {}, ["bandwidth", "f0", "forgetting", "start_factor"]),
+    "Imu": (control.Imu, {}, ["x"]),
+    "TailForce": (control.TailForce, {}, ["force_per_rad", "x"]),
+    "Rolloff": (control.Rolloff, {}, ["frequency", "damping"]),
+    "Estimator": (control.Estimator, {}, ["band_low", "band_high", "highpass", "observer", "hold_level"]),
+    "Notch": (control.Notch, {}, ["bandwidth", "f0", "forgetting", "start_factor"]),
 }
 
 
@@ -55,7 +43,7 @@ UNLIMITED = ("rate_limit", "deflection_limit")
 def _part_sane(name: str):
     def check(part) -> None:
         v = getattr(part, name)
-        if v is None or v is FROM_VEHICLE:
+        if v is None or v is control.FROM_VEHICLE:
             return
         assert isinstance(v, (int, float)) and not isinstance(v, bool), (name, v)
         assert math.isfinite(v) or (name in UNLIMITED and v == math.inf), (name, v)
@@ -79,8 +67,8 @@ def test_parts_fields(v):
 @FAST
 @given(v=bad_values())
 def test_filter_chain_and_loop_by_parts(v):
-    call("parts.FilterChain", FilterChain, "rolloff", {}, v, check=lambda r: None)
-    call("parts.FilterChain", FilterChain, "notch", {}, v, check=lambda r: None)
+    call("parts.FilterChain", control.FilterChain, "rolloff", {}, v, check=lambda r: None)
+    call("parts.FilterChain", control.FilterChain, "notch", {}, v, check=lambda r: None)
     for name in (
         "controller",
         "actuator",

@@ -15,17 +15,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+import fault_campaign
 import flexlv
-from fault_campaign import (
-    NEVER_READ,
-    assert_finite,
-    bad_arrays,
-    bad_counts,
-    bad_values,
-    call,
-    file_call,
-    hostile_files,
-)
+from fault_campaign import assert_finite, bad_arrays, bad_counts, bad_values, call
 from flexlv.io import (
     parse_real,
     read_bulk,
@@ -190,7 +182,7 @@ def _grid_line(data: bytes) -> int:
 
 def test_bulk_readers_hostile_files(run, tmp_path):
     good = run["bdf"].read_bytes()
-    files = hostile_files(tmp_path, good, lambda v: _bulk_with_field(good, v))
+    files = fault_campaign.hostile_files(tmp_path, good, lambda v: _bulk_with_field(good, v))
     # INCLUDE loops, an INCLUDE of a device, of a FIFO and of a folder
     (tmp_path / "loop_a.bdf").write_text("BEGIN BULK\nINCLUDE 'loop_b.bdf'\nENDDATA\n")
     (tmp_path / "loop_b.bdf").write_text("INCLUDE 'loop_a.bdf'\n")
@@ -214,14 +206,14 @@ def test_bulk_readers_hostile_files(run, tmp_path):
     refused = set()
     for what, path in files.items():
         if (
-            file_call(
+            fault_campaign.file_call(
                 "io.read_vehicle", lambda p: read_vehicle(p, x_imu=2.5), path, _vehicle_sane, lines.get(what)
             )
             != "result"
         ):
             refused.add(what)
-        file_call("io.read_bulk", read_bulk, path, lambda b: None)
-    assert NEVER_READ <= refused
+        fault_campaign.file_call("io.read_bulk", read_bulk, path, lambda b: None)
+    assert fault_campaign.NEVER_READ <= refused
     assert {
         "loop_a.bdf",
         "self.bdf",
@@ -245,7 +237,7 @@ def _punch_with_field(good: bytes, value: str) -> bytes:
 
 def test_results_readers_hostile_files(run, tmp_path):
     good = run["pch"].read_bytes()
-    files = hostile_files(tmp_path, good, lambda v: _punch_with_field(good, v))
+    files = fault_campaign.hostile_files(tmp_path, good, lambda v: _punch_with_field(good, v))
     eig = good.decode().split("\n")
     for k, ln in enumerate(eig):
         if ln.startswith("$EIGENVALUE"):
@@ -260,20 +252,22 @@ def test_results_readers_hostile_files(run, tmp_path):
     files["mode_huge"] = tmp_path / "mode_huge"
     refused = set()
     for what, path in files.items():
-        o1 = file_call("io.read_punch", read_punch, path, lambda e: assert_finite(np.asarray(e.eigenvalues)))
-        o2 = file_call(
+        o1 = fault_campaign.file_call(
+            "io.read_punch", read_punch, path, lambda e: assert_finite(np.asarray(e.eigenvalues))
+        )
+        o2 = fault_campaign.file_call(
             "io.read_modal_vehicle",
             lambda p: read_modal_vehicle(run["bdf"], results=p, x_imu=2.5),
             path,
             _modal_sane,
         )
-        o3 = file_call(
+        o3 = fault_campaign.file_call(
             "io.read_f06_eigenvalues",
             read_f06_eigenvalues,
             path,
             lambda t: assert_finite(np.asarray(t.eigenvalues)),
         )
-        o4 = file_call(
+        o4 = fault_campaign.file_call(
             "io.read_modal_vehicle",
             lambda p: read_modal_vehicle(run["bdf"], results=run["pch"], eigenvalue_table=p, x_imu=2.5),
             path,
@@ -283,16 +277,16 @@ def test_results_readers_hostile_files(run, tmp_path):
             refused.add(what)
         assert o3 != "result" and o4 != "result", f"{what} read as an eigenvalue table"
     # 30 MB is within the results readers' limit (a punch file of a large model): read or refused
-    assert (NEVER_READ - {"big_30MB"}) | {"garbage"} <= refused
+    assert (fault_campaign.NEVER_READ - {"big_30MB"}) | {"garbage"} <= refused
     assert {"eig_NAN", "eig_INF", "field_nan", "field_inf"} <= refused
 
 
 def test_modal_vehicle_bulk_hostile_files(run, tmp_path):
     """The bulk data of read_modal_vehicle: the same refusals as read_vehicle."""
     good = run["bdf"].read_bytes()
-    files = hostile_files(tmp_path, good)
+    files = fault_campaign.hostile_files(tmp_path, good)
     for path in files.values():
-        file_call(
+        fault_campaign.file_call(
             "io.read_modal_vehicle",
             lambda p: read_modal_vehicle(p, results=run["pch"], x_imu=2.5),
             path,
