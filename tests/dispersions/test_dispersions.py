@@ -17,6 +17,7 @@ import scipy.stats as st
 import xarray as xr
 
 import flexlv
+from clusters import local_client
 from flexlv.dispersions import load, wilson_interval
 from flexlv.dispersions.parameters import draw_factors
 from flexlv.dispersions.run import critical_thrust
@@ -104,16 +105,11 @@ def test_netcdf_round_trip(reference, tmp_path):
 
 
 def test_same_result_whatever_the_executor_and_chunking(reference):
-    distributed = pytest.importorskip("distributed")
+    pytest.importorskip("distributed")
     with cf.ThreadPoolExecutor(3) as pool:
         threads = flexlv.dispersions(LOOP, PARAMS, N, P0S, executor=pool, progress=False, chunk_size=1)
     xr.testing.assert_identical(threads, reference)
-    with (
-        distributed.LocalCluster(
-            n_workers=2, threads_per_worker=1, processes=False, dashboard_address=":0"
-        ) as cluster,
-        distributed.Client(cluster, timeout="20s") as client,
-    ):
+    with local_client(2, 1, processes=False, timeout="20s") as client:
         dask = flexlv.dispersions(LOOP, PARAMS, N, P0S, executor=client, progress=False, chunk_size=3)
         assert len(client.scheduler_info()["workers"]) == 2
     xr.testing.assert_identical(dask, reference)

@@ -11,6 +11,7 @@ import pytest
 import scipy.stats as st
 
 import flexlv
+from clusters import local_client
 from flexlv import _core
 from flexlv.dispersions.parameters import check_parameters, draw_factors
 from flexlv.dispersions.run import _build_loop, compute_samples, critical_thrust, loop_spec
@@ -146,17 +147,12 @@ def test_local_cluster_with_a_killed_worker_and_a_resume_are_the_in_process_run(
 
     import xarray as xr
 
-    distributed = pytest.importorskip("distributed")
+    pytest.importorskip("distributed")
     params = {"kr": st.uniform(0.5, 1.0), "ei": st.uniform(0.8, 0.4), "tau": st.uniform(0.8, 0.4)}
     n, p0s = 12, [0.0, 0.93 * CRIT]
     here = flexlv.dispersions(LOOP, params, n, p0s, progress=False, t_end=0.5)
     ckpt = tmp_path / "run.flexlv"
-    with (
-        distributed.LocalCluster(
-            n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
-        ) as cluster,
-        distributed.Client(cluster, timeout="60s") as client,
-    ):
+    with local_client(2, 1, processes=True, host="127.0.0.1", dashboard_address=None) as client:
         client.wait_for_workers(2, timeout=120)
         pid = next(iter(client.run(os.getpid).values()))
         seen = []

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 import os
+from dataclasses import asdict
 
 import control
 import numpy as np
@@ -16,18 +17,8 @@ from hypothesis import strategies as st
 
 import flexlv
 from fault_campaign import assert_finite, bad_arrays, bad_counts, bad_values, call
-from flexlv.flight import (
-    Actuator,
-    Aerodynamics,
-    Engine,
-    Sensor,
-    SloshMode,
-    TransverseForce,
-    example_launcher,
-    nulling_blend,
-    plant,
-    save_mat,
-)
+from flexlv.flight import example_launcher, nulling_blend, plant, save_mat
+from flexlv.flight.parts import Actuator, Aerodynamics, Engine, Sensor, SloshMode, TransverseForce
 
 VEHICLE = flexlv.Vehicle.paper_example()
 L = VEHICLE.length
@@ -37,17 +28,8 @@ PARTS = {
     "Engine": (Engine, dict(x_gimbal=L, mass=100.0, cg_offset=0.5, inertia=10.0)),
     "Actuator": (Actuator, dict(kind="second_order", tau=0.0, omega=50.0, zeta=0.7)),
     "SloshMode": (SloshMode, dict(x_hinge=0.5 * L, mass=500.0, length=0.5, damping=0.01)),
-    "Aerodynamics": (
-        Aerodynamics,
-        dict(
-            dynamic_pressure=2e4,
-            speed=400.0,
-            reference_area=2.0,
-            cn_alpha=2.5,
-            x_cp=5.0,
-            axial_coefficient=0.3,
-        ),
-    ),
+    # a valid part's fields as keyword arguments (dataclasses.asdict)
+    "Aerodynamics": (Aerodynamics, asdict(Aerodynamics(2e4, 400.0, 2.0, 2.5, 5.0, 0.3))),
     "Sensor": (Sensor, dict(kind="attitude", x=2.0, weight=1.0)),
     "TransverseForce": (TransverseForce, dict(x=L, force_per_rad=1e5)),
 }

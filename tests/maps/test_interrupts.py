@@ -102,16 +102,22 @@ def _kept(ckpt) -> int:
     return sum(count for _, count, _ in c.records)
 
 
+def _assert_stops_and_keeps(tmp_path, body: str, ckpt) -> None:
+    """Ctrl-C stops the run of ``body`` promptly, before the end, and the checkpoint ``ckpt``
+    keeps every chunk reported finished."""
+    done, final, total, latency, chunk = _run_and_interrupt(tmp_path, body)
+    _assert_prompt(latency, chunk)
+    kept = _kept(ckpt)
+    assert done <= final <= kept < total
+
+
 def test_ctrl_c_stops_the_paper_map_and_keeps_what_finished(tmp_path):
     ckpt = tmp_path / "map.ckpt"
     body = f"""
     flexlv.stability_map(np.linspace(0.1, 0.9, 9), np.logspace(0, 4, 40), np.logspace(2, 4, 40),
                          n_modes=24, progress=progress, checkpoint={str(ckpt)!r}, chunk_size=100000)
     """
-    done, final, total, latency, chunk = _run_and_interrupt(tmp_path, body)
-    _assert_prompt(latency, chunk)
-    kept = _kept(ckpt)
-    assert done <= final <= kept < total  # stopped before the end, every reported chunk kept
+    _assert_stops_and_keeps(tmp_path, body, ckpt)
 
 
 def test_ctrl_c_stops_the_vehicle_map_and_keeps_what_finished(tmp_path):
@@ -125,10 +131,7 @@ def test_ctrl_c_stops_the_vehicle_map_and_keeps_what_finished(tmp_path):
     flexlv.vehicle_stability_map(v, axes, n_modes=16, damping=0.01, progress=progress,
                                  checkpoint={str(ckpt)!r}, chunk_size=100000)
     """
-    done, final, total, latency, chunk = _run_and_interrupt(tmp_path, body)
-    _assert_prompt(latency, chunk)
-    kept = _kept(ckpt)
-    assert done <= final <= kept < total
+    _assert_stops_and_keeps(tmp_path, body, ckpt)
 
 
 def test_ctrl_c_stops_the_dispersions_and_keeps_what_finished(tmp_path):
@@ -140,10 +143,7 @@ def test_ctrl_c_stops_the_dispersions_and_keeps_what_finished(tmp_path):
     flexlv.dispersions(loop, {{"kr": st.uniform(0.5, 1.0), "segments[1].ei": st.norm(1.0, 0.05)}}, 400,
                        [0.0, 0.9 * crit], checkpoint={str(ckpt)!r}, progress=progress, chunk_size=100000)
     """
-    done, final, total, latency, chunk = _run_and_interrupt(tmp_path, body)
-    _assert_prompt(latency, chunk)
-    kept = _kept(ckpt)
-    assert done <= final <= kept < total
+    _assert_stops_and_keeps(tmp_path, body, ckpt)
 
 
 def test_ctrl_c_stops_the_pulsating_chart_and_keeps_what_finished(tmp_path):
@@ -155,7 +155,4 @@ def test_ctrl_c_stops_the_pulsating_chart_and_keeps_what_finished(tmp_path):
                                      n_modes=16, progress=progress, checkpoint={str(ckpt)!r},
                                      chunk_size=100000)
     """
-    done, final, total, latency, chunk = _run_and_interrupt(tmp_path, body)
-    _assert_prompt(latency, chunk)
-    kept = _kept(ckpt)
-    assert done <= final <= kept < total
+    _assert_stops_and_keeps(tmp_path, body, ckpt)

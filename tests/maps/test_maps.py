@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 import flexlv
+from clusters import local_client
 from flexlv.maps import grid as maps
 
 L1 = np.array([0.25, 0.8])
@@ -97,13 +98,7 @@ def test_single_thread_core_agrees(reference, tmp_path):
 
 
 def test_dask_local_cluster_agrees(reference):
-    distributed = pytest.importorskip("distributed")
-    with (
-        distributed.LocalCluster(
-            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0"
-        ) as cluster,
-        distributed.Client(cluster, timeout="60s") as client,
-    ):
+    with local_client(2, 1, processes=True) as client:
         m = flexlv.stability_map(L1, KR, KS, executor=client.get_executor(), progress=False, chunk_size=8)
         assert len(client.scheduler_info()["workers"]) == 2
     _assert_same_map(m, reference)

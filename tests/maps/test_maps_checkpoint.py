@@ -34,36 +34,55 @@ def uninterrupted():
     return flexlv.stability_map(L1, KR, KS, progress=False)
 
 
-@pytest.fixture
-def counting(monkeypatch):
-    """Counts the chunks actually computed in this process (and their sizes)."""
-    calls = []
-    real = maps.compute_chunk
+def count_chunks(monkeypatch, module, name: str, size) -> list[int]:
+    """The list, growing, of the sizes (``size(*arguments)``) of the chunks that ``module.name``
+    computes in this process from now on."""
+    calls: list[int] = []
+    real = getattr(module, name)
 
-    def wrapped(l1, kr, ks, n, nm):
-        calls.append(l1.size)
-        return real(l1, kr, ks, n, nm)
+    def wrapped(*args):
+        calls.append(size(*args))
+        return real(*args)
 
-    monkeypatch.setattr(maps, "compute_chunk", wrapped)
+    monkeypatch.setattr(module, name, wrapped)
     return calls
 
 
-def _interrupt_after(k):
-    def progress(done, total):
-        assert total == TOTAL
-        if done >= k * CHUNK:
+def interrupt_after(k: int, chunk: int, total: int):
+    """A progress callback of a computation of ``total`` points that raises :class:`Interrupt`
+    once ``k`` chunks of ``chunk`` points are done."""
+
+    def progress(done, t):
+        assert t == total
+        if done >= k * chunk:
             raise Interrupt(f"stop after {done}")
 
     return progress
+
+
+@pytest.fixture
+def counting(monkeypatch):
+    """Counts the chunks actually computed in this process (and their sizes)."""
+    return count_chunks(monkeypatch, maps, "compute_chunk", lambda l1, *_: l1.size)
+
+
+def _interrupt_after(k):
+    return interrupt_after(k, CHUNK, TOTAL)
+
+
+def _interrupted(tmp_path, k: int):
+    """The checkpoint of the map interrupted (in this process) after ``k`` chunks."""
+    ck = tmp_path / "map.ckpt"
+    with pytest.raises(Interrupt):
+        flexlv.stability_map(L1, KR, KS, progress=_interrupt_after(k), checkpoint=ck, chunk_size=CHUNK)
+    return ck
 
 
 @pytest.mark.parametrize("k", [1, 3])
 def test_serial_interrupt_then_resume(tmp_path, uninterrupted, counting, k):
     """In this process the chunks are sized by measured time (at most CHUNK points): the test
     counts points and records, not a chunk layout."""
-    ck = tmp_path / "map.ckpt"
-    with pytest.raises(Interrupt):
-        flexlv.stability_map(L1, KR, KS, progress=_interrupt_after(k), checkpoint=ck, chunk_size=CHUNK)
+    ck = _interrupted(tmp_path, k)
     assert max(counting) <= CHUNK
     done = sum(counting)
     assert k * CHUNK <= done < TOTAL
@@ -122,9 +141,7 @@ def test_executor_failure_keeps_finished_chunks_and_resumes(tmp_path, uninterrup
 
 
 def test_resume_with_another_chunk_size_computes_only_missing_points(tmp_path, uninterrupted, counting):
-    ck = tmp_path / "map.ckpt"
-    with pytest.raises(Interrupt):
-        flexlv.stability_map(L1, KR, KS, progress=_interrupt_after(2), checkpoint=ck, chunk_size=CHUNK)
+    ck = _interrupted(tmp_path, 2)
     done = sum(counting)
     counting.clear()
     m = flexlv.stability_map(L1, KR, KS, progress=False, checkpoint=ck, chunk_size=7)
@@ -133,9 +150,7 @@ def test_resume_with_another_chunk_size_computes_only_missing_points(tmp_path, u
 
 
 def test_torn_record_is_dropped(tmp_path, uninterrupted, counting):
-    ck = tmp_path / "map.ckpt"
-    with pytest.raises(Interrupt):
-        flexlv.stability_map(L1, KR, KS, progress=_interrupt_after(2), checkpoint=ck, chunk_size=CHUNK)
+    ck = _interrupted(tmp_path, 2)
     first = len(counting)
     done = sum(counting)
     good = ck.stat().st_size

@@ -15,10 +15,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from test_maps_checkpoint import CountingPool, FailingPool, Interrupt
+from test_maps_checkpoint import CountingPool, FailingPool, Interrupt, count_chunks, interrupt_after
 from test_vehicle_map import VK, _assert_same
 
 import flexlv
+from clusters import local_client
 from flexlv.maps import vehicle_grid
 
 AXES = {"joints[1].kr": np.logspace(9.0, 12.0, 3), "point_masses[0].x": np.linspace(2.0, 9.0, 4)}
@@ -35,24 +36,13 @@ def reference():
 @pytest.fixture
 def counting(monkeypatch):
     """The sizes of the chunks actually computed in this process."""
-    calls = []
-    real = vehicle_grid.compute_vehicle_chunk
-
-    def wrapped(structure, paths, columns, *rest):
-        calls.append(columns[0].size)
-        return real(structure, paths, columns, *rest)
-
-    monkeypatch.setattr(vehicle_grid, "compute_vehicle_chunk", wrapped)
-    return calls
+    return count_chunks(
+        monkeypatch, vehicle_grid, "compute_vehicle_chunk", lambda _s, _p, columns, *_: columns[0].size
+    )
 
 
 def _interrupt_after(k):
-    def progress(done, total):
-        assert total == TOTAL
-        if done >= k * CHUNK:
-            raise Interrupt(f"stop after {done}")
-
-    return progress
+    return interrupt_after(k, CHUNK, TOTAL)
 
 
 def test_chunking_and_executors_agree(reference):
@@ -69,13 +59,7 @@ def test_chunking_and_executors_agree(reference):
 
 
 def test_dask_client_agrees(reference):
-    distributed = pytest.importorskip("distributed")
-    with (
-        distributed.LocalCluster(
-            n_workers=1, threads_per_worker=2, processes=True, dashboard_address=":0"
-        ) as cluster,
-        distributed.Client(cluster, timeout="60s") as client,
-    ):
+    with local_client(1, 2, processes=True) as client:
         m = flexlv.vehicle_stability_map(
             VK, AXES, executor=client.get_executor(), progress=False, chunk_size=3
         )
