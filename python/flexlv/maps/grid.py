@@ -47,7 +47,8 @@ from flexlv._work import (
 from flexlv.maps.paths import PAPER_AXES
 from flexlv.maps.result import MapConvergence, StabilityMap
 from flexlv.maps.vehicle_grid import kinds_of, map_header, map_of, map_work
-from flexlv.structure.beam import FrequencySweep, JointedBeam, _monitored, critical_force_points
+from flexlv.structure.beam import FrequencySweep, JointedBeam, critical_force_points
+from flexlv.structure.ritz import monitored
 
 __all__ = [
     "StabilityMap",
@@ -112,7 +113,7 @@ def check_map_arguments(l1, kr, ks, n_modes=8, n_monitor=_core.DEFAULT_N_MONITOR
     """
     a1, ar, as_ = _axes(l1, kr, ks)
     n = as_int("n_modes", n_modes, 1, _core.MAX_MODES)
-    nm = _monitored(n_monitor, n)
+    nm = monitored(n_monitor, n)
     cs = None if chunk_size is None else as_int("chunk_size", chunk_size, 1, MAX_CONFIGURATIONS)
     total = a1.size * ar.size * as_.size
     if total > MAX_CONFIGURATIONS:

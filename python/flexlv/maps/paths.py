@@ -112,23 +112,28 @@ def path_name(p: Path_) -> str:
     return f"{p[0]}[{p[1]}].{p[2]}"
 
 
+def _axis(name: str) -> tuple[str, str]:
+    """The unit and description of a map axis (a field path, a control axis or one of the
+    paper's axes); ``("", name)`` for another name."""
+    if name in _PAPER:
+        return _PAPER[name]
+    if name in CONTROL_AXES:
+        return CONTROL_AXES[name]
+    m = _PATH.match(name)
+    if m is None:
+        return "", name
+    key = (m.group(1), m.group(3))
+    return UNITS[key], _DESCRIPTION[key]
+
+
 def axis_unit(name: str) -> str:
     """The unit of a map axis (a field path or one of the paper's axes)."""
-    if name in _PAPER:
-        return _PAPER[name][0]
-    if name in CONTROL_AXES:
-        return CONTROL_AXES[name][0]
-    m = _PATH.match(name)
-    return UNITS[(m.group(1), m.group(3))] if m else ""
+    return _axis(name)[0]
 
 
 def axis_description(name: str) -> str:
-    if name in _PAPER:
-        return _PAPER[name][1]
-    if name in CONTROL_AXES:
-        return CONTROL_AXES[name][1]
-    m = _PATH.match(name)
-    return _DESCRIPTION[(m.group(1), m.group(3))] if m else name
+    """What a map axis is (a field path or one of the paper's axes)."""
+    return _axis(name)[1]
 
 
 def vehicle_of(vehicle, changes) -> Vehicle:

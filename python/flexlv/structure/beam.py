@@ -36,7 +36,6 @@ from flexlv.structure.ritz import (
     MAX_MODES,
     MAX_SWEEP_POINTS,
     RitzModel,
-    damping_ratios,
     monitored,
 )
 
@@ -51,10 +50,6 @@ __all__ = [
     "critical_force_points",
     "MAX_SWEEP_POINTS",
 ]
-
-#: Former names of the checks, for the modules that import them from here.
-_monitored = monitored
-_damping_vector = damping_ratios
 
 
 @dataclass(frozen=True)

@@ -66,28 +66,27 @@ def _finite(text: str) -> float:
     return v
 
 
-def _int_arg(name: str):
-    """argparse type: an integer, the error naming the library's parameter ``name``."""
+def _arg(name: str, convert, what: str):
+    """argparse type: ``convert(text)``, the error naming the library's parameter ``name`` and
+    saying ``what`` it must be."""
 
-    def parse(text: str) -> int:
+    def parse(text: str):
         try:
-            return int(text)
+            return convert(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
+            raise argparse.ArgumentTypeError(f"{name} must be {what}, got {text!r}") from None
 
     return parse
+
+
+def _int_arg(name: str):
+    """argparse type: an integer, the error naming the library's parameter ``name``."""
+    return _arg(name, int, "an integer")
 
 
 def _float_arg(name: str):
     """argparse type: a finite real number, the error naming the parameter ``name``."""
-
-    def parse(text: str) -> float:
-        try:
-            return _finite(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be a finite real number, got {text!r}") from None
-
-    return parse
+    return _arg(name, _finite, "a finite real number")
 
 
 def parse_axis(name: str, text: str):

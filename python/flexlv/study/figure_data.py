@@ -60,6 +60,16 @@ def _attrs(**values) -> dict:
     return out
 
 
+def _dataset_attrs(**values) -> dict:
+    """A dataset's attributes (:func:`_attrs`), with the flexlv version that wrote it."""
+    return _attrs(**values, flexlv_version=flexlv.__version__)
+
+
+def _mode_coord(n_modes: int, long_name: str = "bending mode (1-based)") -> tuple:
+    """The ``mode`` coordinate ``1..n_modes``."""
+    return ("mode", np.arange(1, n_modes + 1, dtype=np.int16), {"long_name": long_name})
+
+
 def vehicle_attrs(vehicle) -> dict:
     """The vehicle's parameters (SI) as attributes: length, mass, EI, mass per length, joint."""
     a = {"vehicle_length_m": vehicle.length, "vehicle_mass_kg": vehicle.mass}
@@ -143,9 +153,9 @@ def sweep_dataset(sweep, *, title: str, l1: float, kr: float, ks: float, **attrs
                 np.asarray(sweep.p0, dtype=float),
                 {"long_name": "follower force", "units": "EI/L^2"},
             ),
-            "mode": ("mode", np.arange(1, w.shape[1] + 1, dtype=np.int16), {"long_name": "mode (1-based)"}),
+            "mode": _mode_coord(w.shape[1], "mode (1-based)"),
         },
-        attrs=_attrs(title=title, l1=l1, kr=kr, ks=ks, flexlv_version=flexlv.__version__, **crit, **attrs),
+        attrs=_dataset_attrs(title=title, l1=l1, kr=kr, ks=ks, **crit, **attrs),
     )
 
 
@@ -195,7 +205,7 @@ def time_response_dataset(runs: Mapping[str, TimeResponse], *, title: str, **att
             "integrator": ("integrator", list(runs), {"long_name": "time integrator"}),
             "time": ("time", np.asarray(longest.time), {"long_name": "time", "units": "s"}),
         },
-        attrs=_attrs(
+        attrs=_dataset_attrs(
             title=title,
             p0_n=longest.p0,
             p0_bar=longest.p0_bar,
@@ -204,7 +214,6 @@ def time_response_dataset(runs: Mapping[str, TimeResponse], *, title: str, **att
             growth_rate_1_s=longest.growth_rate,
             growth_frequency_rad_s=longest.growth_frequency,
             unstable=longest.unstable,
-            flexlv_version=flexlv.__version__,
             **attrs,
         ),
     )
@@ -233,11 +242,10 @@ def paradox_dataset(par: DampingParadox, **attrs):
                 {"long_name": "damping ratio of mode 1", "units": "1"},
             ),
         },
-        attrs=_attrs(
+        attrs=_dataset_attrs(
             title="damped critical force as the damping goes to zero",
             p0cr_undamped=par.p0_undamped,
             n_modes=par.n_modes,
-            flexlv_version=flexlv.__version__,
             **attrs,
         ),
     )
@@ -298,11 +306,10 @@ def loop_response_dataset(runs: Mapping[str, LoopResponse], *, title: str, band=
             "notch": ("notch", list(runs), {"long_name": "bending filter"}),
             "time": ("time", np.asarray(longest.time), {"long_name": "time", "units": "s"}),
         },
-        attrs=_attrs(
+        attrs=_dataset_attrs(
             title=title,
             p0_n=longest.p0,
             bending_frequency_hz=longest.bending_frequency,
-            flexlv_version=flexlv.__version__,
             **attrs,
         ),
     )
@@ -367,11 +374,10 @@ def linear_analysis_dataset(analyses: Mapping[str, LinearAnalysis], **attrs):
             "notch": ("notch", list(analyses), {"long_name": "bending filter"}),
             "p0": ("p0", p0, {"long_name": "thrust", "units": "N"}),
         },
-        attrs=_attrs(
+        attrs=_dataset_attrs(
             title="closed-loop eigenvalues versus P0",
             min_frequency_hz=las[0].min_frequency,
             sample_rate_hz=las[0].fs,
-            flexlv_version=flexlv.__version__,
             **attrs,
         ),
     )
@@ -430,16 +436,11 @@ def margins_dataset(margins: Mapping[str, LoopMargins], **attrs):
         coords={
             "notch": ("notch", list(margins), {"long_name": "bending filter"}),
             "p0": ("p0", p0, {"long_name": "thrust", "units": "N"}),
-            "mode": (
-                "mode",
-                np.arange(1, n_modes + 1, dtype=np.int16),
-                {"long_name": "bending mode (1-based)"},
-            ),
+            "mode": _mode_coord(n_modes),
         },
-        attrs=_attrs(
+        attrs=_dataset_attrs(
             title="stability margins versus P0",
             criteria=repr(ms[0].criteria),
-            flexlv_version=flexlv.__version__,
             **attrs,
         ),
     )
@@ -484,15 +485,10 @@ def frequency_response_dataset(
             "notch": ("notch", list(responses), {"long_name": "bending filter"}),
             "frequency": ("frequency", f, {"long_name": "frequency", "units": "Hz"}),
             "p0": ("p0", np.asarray(ms[0].p0, dtype=float), {"long_name": "thrust", "units": "N"}),
-            "mode": (
-                "mode",
-                np.arange(1, n_modes + 1, dtype=np.int16),
-                {"long_name": "bending mode (1-based)"},
-            ),
+            "mode": _mode_coord(n_modes),
         },
-        attrs=_attrs(
+        attrs=_dataset_attrs(
             title="open loop broken at the actuator command (Nichols chart)",
-            flexlv_version=flexlv.__version__,
             **attrs,
         ),
     )
@@ -541,16 +537,11 @@ def ascent_dataset(ascent: AscentMargins, **attrs):
         coords={
             "time": ("time", t, {"long_name": "flight time", "units": "s"}),
             "coefficient": ("coefficient", [f"a{i + 1}" for i in range(len(pts[0].rigid.a))]),
-            "mode": (
-                "mode",
-                np.arange(1, n_modes + 1, dtype=np.int16),
-                {"long_name": "bending mode (1-based)"},
-            ),
+            "mode": _mode_coord(n_modes),
         },
-        attrs=_attrs(
+        attrs=_dataset_attrs(
             title="margins along the example ascent (frozen time)",
             criteria=repr(ms[0].criteria),
-            flexlv_version=flexlv.__version__,
             **attrs,
         ),
     )

@@ -75,20 +75,38 @@ def _sweep_data(
     return figure_data.write(ds, out / name)
 
 
+#: Figs. 4 and 6, one configuration each: the figure, (l1, kr, ks), the curves drawn, the
+#: configuration as the title gives it.
+_FIG4 = ("Fig. 4", (0.4, 1e4, 100.0), 3, r"$\bar L_1$ = 0.4, $\bar k_r$ = 1e4, $\bar k_s$ = 100")
+_FIG6 = ("Fig. 6", (0.8, 200.0, 600.0), 4, r"$\bar L_1$ = 0.8, $\bar k_r$ = 200, $\bar k_s$ = 600")
+
+
+def _one_sweep(
+    png: Path, n_modes: int, fig: str, config: tuple, n_curves: int, title: str
+) -> tuple[str, str]:
+    """The figure ``png`` of one configuration's frequency sweep (Figs. 4 and 6) and its data
+    beside it: the PNG and NetCDF file names."""
+    import matplotlib.pyplot as plt
+
+    l1, kr, ks = config
+    s = frequency_sweep(l1, kr, ks, n_modes=n_modes)
+    figure, ax = plt.subplots(figsize=(7, 4.5))
+    _sweep_axes(ax, s, n_curves)
+    ax.set_title(f"{fig}: {title}")
+    ax.legend(fontsize="small", loc="upper right")
+    nc = f"fig{fig.split()[-1]}_frequencies.nc"
+    return _save(figure, png), _sweep_data(png.parent, nc, s, l1, kr, ks, fig, n_modes)
+
+
 def _frequency_figures(out: Path, n_modes: int) -> tuple[list, list]:
     """Figs. 4-6 (PNG) and the sweeps they show (NetCDF); returns (figure files, data files)."""
     import matplotlib.pyplot as plt
 
     files = []
     data: list[str] = []  # one NetCDF file per sweep
-    # Fig. 4
-    s = frequency_sweep(0.4, 1e4, 100.0, n_modes=n_modes)
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    _sweep_axes(ax, s, 3)
-    ax.set_title(r"Fig. 4: $\bar L_1$ = 0.4, $\bar k_r$ = 1e4, $\bar k_s$ = 100")
-    ax.legend(fontsize="small", loc="upper right")
-    files.append(_save(fig, out / "fig4_frequencies_l1_0.4.png"))
-    data.append(_sweep_data(out, "fig4_frequencies.nc", s, 0.4, 1e4, 100.0, "Fig. 4", n_modes))
+    png, nc = _one_sweep(out / "fig4_frequencies_l1_0.4.png", n_modes, *_FIG4)
+    files.append(png)
+    data.append(nc)
     # Fig. 5: two sets
     fig, ax = plt.subplots(figsize=(7, 4.5))
     sa = frequency_sweep(0.8, 1.0, 1e4, n_modes=n_modes)
@@ -103,14 +121,9 @@ def _frequency_figures(out: Path, n_modes: int) -> tuple[list, list]:
     files.append(_save(fig, out / "fig5_frequencies_l1_0.8.png"))
     data.append(_sweep_data(out, "fig5_frequencies_kr1.nc", sa, 0.8, 1.0, 1e4, "Fig. 5, kr = 1", n_modes))
     data.append(_sweep_data(out, "fig5_frequencies_kr1e4.nc", sb, 0.8, 1e4, 1e4, "Fig. 5, kr = 1e4", n_modes))
-    # Fig. 6
-    s6 = frequency_sweep(0.8, 200.0, 600.0, n_modes=n_modes)
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    _sweep_axes(ax, s6, 4)
-    ax.set_title(r"Fig. 6: $\bar L_1$ = 0.8, $\bar k_r$ = 200, $\bar k_s$ = 600")
-    ax.legend(fontsize="small", loc="upper right")
-    files.append(_save(fig, out / "fig6_frequencies_l1_0.8_kr200_ks600.png"))
-    data.append(_sweep_data(out, "fig6_frequencies.nc", s6, 0.8, 200.0, 600.0, "Fig. 6", n_modes))
+    png, nc = _one_sweep(out / "fig6_frequencies_l1_0.8_kr200_ks600.png", n_modes, *_FIG6)
+    files.append(png)
+    data.append(nc)
     return files, data
 
 
