@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 
 import flexlv
+from test_package import LATER_PUBLIC_NAMES
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -32,13 +33,7 @@ def test_reference_lists_every_public_name(conf):
     listed = set(re.findall(r"^   (\w+)$", text, re.M))
     public = {n for n in flexlv.__all__ if not n.startswith("__")}
     assert public - listed == set()
-    for name in (
-        "ascent_margins",
-        "example_ascent",
-        "AscentPoint",
-        "LoopEigenvalues",
-        "FiniteElementVehicle",
-    ):
+    for name in LATER_PUBLIC_NAMES:
         assert name in listed, name
     assert "Dispersions\n-----------" in text and "Independent oracle" in text
 

@@ -17,6 +17,16 @@ ROOT = Path(__file__).resolve().parents[1]
 HEAVY = ("scipy.stats", "scipy.signal", "matplotlib", "xarray", "control", "dask", "h5py", "tqdm")
 
 
+#: Public names added by later stages (each must stay public and listed in the API reference).
+LATER_PUBLIC_NAMES = (
+    "ascent_margins",
+    "example_ascent",
+    "AscentPoint",
+    "LoopEigenvalues",
+    "FiniteElementVehicle",
+)
+
+
 def test_extension_loads():
     assert flexlv.__version__
     assert issubclass(flexlv.ConvergenceError, RuntimeError)
@@ -46,13 +56,7 @@ def test_every_public_name_resolves_and_is_listed():
     assert set(flexlv.__all__) <= set(dir(flexlv))
     assert set(flexlv.__all__) == {"__version__", "ConvergenceError", "DivergenceError", *flexlv._LAZY}
     assert {"structure", "maps", "dynamics", "control", "dispersions", "oracle"} <= set(dir(flexlv))
-    for name in (
-        "ascent_margins",
-        "example_ascent",
-        "AscentPoint",
-        "LoopEigenvalues",
-        "FiniteElementVehicle",
-    ):
+    for name in LATER_PUBLIC_NAMES:
         assert name in flexlv.__all__, name
     from flexlv.control import PitchLoop
     from flexlv.oracle import FiniteElementVehicle

@@ -13,17 +13,6 @@ from flexlv.control.response import bending_band
 
 
 @pytest.fixture(scope="module")
-def loop():
-    return flexlv.PitchLoop()
-
-
-@pytest.fixture(scope="module")
-def S(loop):
-    """EI/L² [N]: the paper quotes thrusts in this unit."""
-    return loop.vehicle.force_scale
-
-
-@pytest.fixture(scope="module")
 def pcr(loop):
     return loop.critical_thrust()
 

@@ -11,16 +11,6 @@ import flexlv
 from flexlv import _core
 
 
-@pytest.fixture(scope="module")
-def loop():
-    return flexlv.PitchLoop()
-
-
-@pytest.fixture(scope="module")
-def S(loop):
-    return loop.vehicle.force_scale
-
-
 def test_open_loop_is_named_and_closes_into_the_analysed_loop(loop, S):
     for notch in (None, "fixed", "adaptive"):
         p0 = 95.0 * S

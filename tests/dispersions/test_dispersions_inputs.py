@@ -13,6 +13,7 @@ import pytest
 import scipy.stats as st
 
 import flexlv
+from fault_campaign import no_hang
 from flexlv.study.cli import main
 
 GOOD = 'n_samples = 2\np0 = [0.0]\nnotches = ["none"]\n[parameters.kr]\ndistribution = "uniform"\nargs = [0.5, 1.0]\n'
@@ -43,26 +44,9 @@ def test_fifo_as_config_or_checkpoint_is_an_error_not_a_hang(tmp_path, capsys):
     assert rc == 2 and "not a regular file" in err
     ck = tmp_path / "ck.flexlv"
     os.mkfifo(ck)
-    result = {}
-
-    def run():
-        try:
-            flexlv.dispersions(
-                flexlv.PitchLoop(n_modes=4),
-                {"tau": st.uniform(0.8, 0.4)},
-                2,
-                [0.0],
-                checkpoint=ck,
-                progress=False,
-            )
-        except ValueError as exc:
-            result["error"] = str(exc)
-
-    t = threading.Thread(target=run, daemon=True)
-    t.start()
-    t.join(60)
-    assert not t.is_alive(), "a FIFO checkpoint blocked"
-    assert "checkpoint" in result["error"] and "not a regular file" in result["error"]
+    loop, params = flexlv.PitchLoop(n_modes=4), {"tau": st.uniform(0.8, 0.4)}
+    with pytest.raises(ValueError, match="checkpoint.*not a regular file"):  # not a hang
+        no_hang(flexlv.dispersions, loop, params, 2, [0.0], checkpoint=ck, progress=False, timeout=60)
 
 
 def test_large_config_refused_without_reading_it_all(tmp_path, capsys):

@@ -4,12 +4,12 @@ data reads by dimension name and validates everything; its files are only regula
 from __future__ import annotations
 
 import os
-import threading
 
 import numpy as np
 import pytest
 
 import flexlv
+from fault_campaign import no_hang
 from flexlv import _core
 from flexlv.maps.result import StabilityMap
 from flexlv.structure.beam import critical_force_points
@@ -160,19 +160,8 @@ def test_from_xarray_needs_a_dataset():
 def test_load_refuses_a_fifo_and_a_device_without_reading(tmp_path):
     fifo = tmp_path / "map.nc"
     os.mkfifo(fifo)
-    result = {}
-
-    def load():
-        try:
-            StabilityMap.load(fifo)
-        except ValueError as exc:
-            result["error"] = str(exc)
-
-    t = threading.Thread(target=load, daemon=True)
-    t.start()
-    t.join(30)
-    assert not t.is_alive(), "load blocked on a FIFO"
-    assert "not a regular file" in result["error"]
+    with pytest.raises(ValueError, match="not a regular file"):  # not a hang
+        no_hang(StabilityMap.load, fifo, timeout=30)
     with pytest.raises(ValueError, match="not a regular file"):
         StabilityMap.load("/dev/zero")
 

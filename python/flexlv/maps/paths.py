@@ -31,41 +31,28 @@ __all__ = [
     "vehicle_of",
 ]
 
+#: Each vehicle field: its SI unit and what it is.
+_FIELD_INFO = {
+    ("segments", "length"): ("m", "segment length"),
+    ("segments", "ei"): ("N m^2", "segment bending stiffness"),
+    ("segments", "mass_per_length"): ("kg/m", "segment mass per length"),
+    ("segments", "shear_stiffness"): ("N", "segment shear stiffness kappa G A"),
+    ("segments", "rotary_inertia"): ("kg m", "segment rotary inertia per length"),
+    ("joints", "kr"): ("N m/rad", "joint rotational spring"),
+    ("joints", "ks"): ("N/m", "joint shear spring"),
+    ("joints", "cr"): ("N m s/rad", "joint rotational dashpot"),
+    ("joints", "cs"): ("N s/m", "joint shear dashpot"),
+    ("point_masses", "x"): ("m", "point mass position from the nose"),
+    ("point_masses", "mass"): ("kg", "point mass"),
+    ("point_masses", "inertia"): ("kg m^2", "point mass rotary inertia"),
+}
 #: The fields of each list of a vehicle.
 FIELDS = {
-    "segments": ("length", "ei", "mass_per_length", "shear_stiffness", "rotary_inertia"),
-    "joints": ("kr", "ks", "cr", "cs"),
-    "point_masses": ("x", "mass", "inertia"),
+    part: tuple(f for p, f in _FIELD_INFO if p == part) for part in ("segments", "joints", "point_masses")
 }
 #: SI unit of each vehicle field.
-UNITS = {
-    ("segments", "length"): "m",
-    ("segments", "ei"): "N m^2",
-    ("segments", "mass_per_length"): "kg/m",
-    ("segments", "shear_stiffness"): "N",
-    ("segments", "rotary_inertia"): "kg m",
-    ("joints", "kr"): "N m/rad",
-    ("joints", "ks"): "N/m",
-    ("joints", "cr"): "N m s/rad",
-    ("joints", "cs"): "N s/m",
-    ("point_masses", "x"): "m",
-    ("point_masses", "mass"): "kg",
-    ("point_masses", "inertia"): "kg m^2",
-}
-_DESCRIPTION = {
-    ("segments", "length"): "segment length",
-    ("segments", "ei"): "segment bending stiffness",
-    ("segments", "mass_per_length"): "segment mass per length",
-    ("segments", "shear_stiffness"): "segment shear stiffness kappa G A",
-    ("segments", "rotary_inertia"): "segment rotary inertia per length",
-    ("joints", "kr"): "joint rotational spring",
-    ("joints", "ks"): "joint shear spring",
-    ("joints", "cr"): "joint rotational dashpot",
-    ("joints", "cs"): "joint shear dashpot",
-    ("point_masses", "x"): "point mass position from the nose",
-    ("point_masses", "mass"): "point mass",
-    ("point_masses", "inertia"): "point mass rotary inertia",
-}
+UNITS = {k: unit for k, (unit, _) in _FIELD_INFO.items()}
+_DESCRIPTION = {k: what for k, (_, what) in _FIELD_INFO.items()}
 #: The paper's map axes and their units / descriptions.
 PAPER_AXES = ("l1", "kr", "ks")
 _PAPER = {
