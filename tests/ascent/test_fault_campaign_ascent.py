@@ -57,14 +57,8 @@ def _tank_sane(t) -> None:
 @settings(max_examples=30)
 @given(v=bad_values())
 def test_tank(name, v):
-    call(
-        "ascent.Tank",
-        Tank,
-        name,
-        dict(name="lox", x_start=6.0, x_end=19.0, capacity=8000.0),
-        v,
-        check=_tank_sane,
-    )
+    kw = dict(name="lox", x_start=6.0, x_end=19.0, capacity=8000.0)
+    call("ascent.Tank", Tank, name, kw, v, check=_tank_sane)
 
 
 @pytest.mark.parametrize("name", ["vehicle", "index", "capacity", "name"])

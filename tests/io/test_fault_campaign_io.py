@@ -82,19 +82,6 @@ def test_read_stick_parameters(entry, fn, check, name, v, run, tmp_path_factory)
     call(entry, fn, name, dict(path=run["bdf"], x_imu=2.5), v, check=check)
 
 
-@settings(max_examples=30)
-@given(v=bad_values())
-def test_read_bulk_path(v, tmp_path_factory):
-    call(
-        "io.read_bulk",
-        read_bulk,
-        "path",
-        {},
-        _path_value(v, tmp_path_factory.mktemp("p")),
-        check=lambda b: None,
-    )
-
-
 @pytest.mark.parametrize("name", ["path", "subcase"])
 @settings(max_examples=30)
 @given(v=st.one_of(bad_values(), bad_counts()))
@@ -102,23 +89,24 @@ def test_read_punch_parameters(name, v, run, tmp_path_factory):
     if name == "path":
         v = _path_value(v, tmp_path_factory.mktemp("p"))
 
-    def check(e):
-        assert_finite(np.asarray(e.eigenvalues))
-
-    call("io.read_punch", read_punch, name, dict(path=run["pch"], subcase=None), v, check=check)
+    call("io.read_punch", read_punch, name, dict(path=run["pch"], subcase=None), v, check=_eigenvalues_sane)
 
 
+def _eigenvalues_sane(t) -> None:
+    assert_finite(np.asarray(t.eigenvalues))
+
+
+@pytest.mark.parametrize(
+    "entry,fn,check",
+    [
+        ("io.read_bulk", read_bulk, lambda b: None),
+        ("io.read_f06_eigenvalues", read_f06_eigenvalues, _eigenvalues_sane),
+    ],
+)
 @settings(max_examples=30)
 @given(v=bad_values())
-def test_read_f06_path(v, tmp_path_factory):
-    call(
-        "io.read_f06_eigenvalues",
-        read_f06_eigenvalues,
-        "path",
-        {},
-        _path_value(v, tmp_path_factory.mktemp("p")),
-        check=lambda t: assert_finite(np.asarray(t.eigenvalues)),
-    )
+def test_reader_path(entry, fn, check, v, tmp_path_factory):
+    call(entry, fn, "path", {}, _path_value(v, tmp_path_factory.mktemp("p")), check=check)
 
 
 MODAL_NAMES = [
