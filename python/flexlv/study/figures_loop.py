@@ -46,6 +46,13 @@ __all__ = [
 ]
 
 
+def _labelled(ax, xlabel: str, ylabel: str, title: str) -> None:
+    """Axis labels, title, legend and a light grid on ``ax``."""
+    ax.set(xlabel=xlabel, ylabel=ylabel, title=title)
+    ax.legend()
+    ax.grid(True, alpha=0.3)
+
+
 def figures_closed_loop(out_dir, loop: PitchLoop | None = None, t_end: float = 6.0) -> dict:
     """Write Figs. 13–16 and the linear-analysis figure into ``out_dir``; return the summary.
 
@@ -100,11 +107,7 @@ def figures_closed_loop(out_dir, loop: PitchLoop | None = None, t_end: float = 6
     ax.axhline(fb, color="k", ls="--", lw=0.8, label=f"dominant bending {fb:.2f} Hz")
     ax.fill_between(on.time, 0.99 * fb, 1.01 * fb, color="g", alpha=0.15, label="±1 %")
     ax.set_ylim(0.5 * fb, 1.5 * fb)
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("frequency [Hz]")
-    ax.set_title(f"Fig. 14 — adaptive notch, P0 = {p0:.2f} EI/L²")
-    ax.legend()
-    ax.grid(True, alpha=0.3)
+    _labelled(ax, "time [s]", "frequency [Hz]", f"Fig. 14 — adaptive notch, P0 = {p0:.2f} EI/L²")
     files["fig14"] = _save(fig, out / "fig14_frequency_estimate.png")
 
     # Fig. 15: actuator with / without
@@ -125,11 +128,9 @@ def figures_closed_loop(out_dir, loop: PitchLoop | None = None, t_end: float = 6
     fig, ax = plt.subplots(figsize=(7, 4))
     for r, lab in ((off, "without notch"), (on, "adaptive notch")):
         ax.plot(r.time, bending_band(r.theta_b, r.fs), lw=0.7, label=lab)
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("IMU bending slope θb [rad]")
-    ax.set_title(f"Fig. 16 — IMU bending vibration, P0 = {p0:.2f} EI/L²")
-    ax.legend()
-    ax.grid(True, alpha=0.3)
+    _labelled(
+        ax, "time [s]", "IMU bending slope θb [rad]", f"Fig. 16 — IMU bending vibration, P0 = {p0:.2f} EI/L²"
+    )
     files["fig16"] = _save(fig, out / "fig16_imu.png")
 
     # linear analysis versus P0
