@@ -139,9 +139,8 @@ def test_vehicle_with_propellant(name, v):
 @given(v=bad_values())
 def test_dry_structure(name, v):
     loaded = vehicle_with_propellant(STRUCTURE, TANKS, [8000.0])
-    call(
-        "ascent.dry_structure", dry_structure, name, dict(loaded=loaded, tanks=TANKS), v, check=_vehicle_sane
-    )
+    kw = dict(loaded=loaded, tanks=TANKS)
+    call("ascent.dry_structure", dry_structure, name, kw, v, check=_vehicle_sane)
 
 
 @pytest.mark.parametrize(

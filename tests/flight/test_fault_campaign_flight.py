@@ -160,6 +160,5 @@ def test_save_mat_path(v, tmp_path_factory):
 @settings(max_examples=15)
 @given(v=st.one_of(bad_values(), bad_counts(), bad_arrays()))
 def test_launcher_plant(name, v):
-    call(
-        "Launcher.plant", LAUNCHER.plant, name, dict(max_q=True, n_modes=2, damping=0.005), v, check=_sys_sane
-    )
+    kw = dict(max_q=True, n_modes=2, damping=0.005)
+    call("Launcher.plant", LAUNCHER.plant, name, kw, v, check=_sys_sane)

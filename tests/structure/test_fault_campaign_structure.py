@@ -191,14 +191,8 @@ def test_ritz_model_critical_force_damped(v):
 @pytest.mark.parametrize("name", ["n_monitor", "p0_max", "rel_tol"])
 @given(v=st.one_of(bad_values(), bad_counts()))
 def test_ritz_model_critical_force_damped_options(name, v):
-    call(
-        "RitzModel.critical_force(damping)",
-        MODEL.critical_force,
-        name,
-        dict(damping=0.01),
-        v,
-        check=check_critical,
-    )
+    kw = dict(damping=0.01)
+    call("RitzModel.critical_force(damping)", MODEL.critical_force, name, kw, v, check=check_critical)
 
 
 @given(z=st.floats(min_value=0.0, max_value=10.0))
@@ -280,14 +274,8 @@ def test_finite_element_beam(name, v):
 @settings(max_examples=25)
 @given(v=st.one_of(bad_values(), bad_counts()))
 def test_finite_element_critical_force(name, v):
-    call(
-        "FiniteElementBeam.critical_force",
-        FE.critical_force,
-        name,
-        dict(p0_max=200.0),
-        v,
-        check=check_critical,
-    )
+    kw = dict(p0_max=200.0)
+    call("FiniteElementBeam.critical_force", FE.critical_force, name, kw, v, check=check_critical)
 
 
 @pytest.mark.parametrize(
