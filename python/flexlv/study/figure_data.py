@@ -70,6 +70,20 @@ def _mode_coord(n_modes: int, long_name: str = "bending mode (1-based)") -> tupl
     return ("mode", np.arange(1, n_modes + 1, dtype=np.int16), {"long_name": long_name})
 
 
+def _or_nan(runs, name: str) -> np.ndarray:
+    """The field ``name`` of each run, NaN where it is None."""
+    return np.array([np.nan if getattr(r, name) is None else getattr(r, name) for r in runs], dtype=float)
+
+
+def _run_coords(dim: str, runs: Mapping, long_name: str, time) -> dict:
+    """The coordinates of runs sampled on one time axis: their names along ``dim`` and the
+    times (s)."""
+    return {
+        dim: (dim, list(runs), {"long_name": long_name}),
+        "time": ("time", np.asarray(time), {"long_name": "time", "units": "s"}),
+    }
+
+
 def vehicle_attrs(vehicle) -> dict:
     """The vehicle's parameters (SI) as attributes: length, mass, EI, mass per length, joint."""
     a = {"vehicle_length_m": vehicle.length, "vehicle_mass_kg": vehicle.mass}
@@ -197,14 +211,11 @@ def time_response_dataset(runs: Mapping[str, TimeResponse], *, title: str, **att
             ),
             "measured_growth_rate": (
                 ("integrator",),
-                np.array([np.nan if r.measured_growth_rate is None else r.measured_growth_rate for r in rs]),
+                _or_nan(rs, "measured_growth_rate"),
                 {"long_name": "growth rate fitted to the modal state norm", "units": "1/s"},
             ),
         },
-        coords={
-            "integrator": ("integrator", list(runs), {"long_name": "time integrator"}),
-            "time": ("time", np.asarray(longest.time), {"long_name": "time", "units": "s"}),
-        },
+        coords=_run_coords("integrator", runs, "time integrator", longest.time),
         attrs=_dataset_attrs(
             title=title,
             p0_n=longest.p0,
@@ -297,15 +308,12 @@ def loop_response_dataset(runs: Mapping[str, LoopResponse], *, title: str, band=
         )
     data["diverged_at"] = (
         ("notch",),
-        np.array([np.nan if r.diverged_at is None else r.diverged_at for r in rs]),
+        _or_nan(rs, "diverged_at"),
         {"long_name": "time the run left the divergence bound (NaN: bounded)", "units": "s"},
     )
     return xr.Dataset(
         data,
-        coords={
-            "notch": ("notch", list(runs), {"long_name": "bending filter"}),
-            "time": ("time", np.asarray(longest.time), {"long_name": "time", "units": "s"}),
-        },
+        coords=_run_coords("notch", runs, "bending filter", longest.time),
         attrs=_dataset_attrs(
             title=title,
             p0_n=longest.p0,
