@@ -173,6 +173,19 @@ def sweep_dataset(sweep, *, title: str, l1: float, kr: float, ks: float, **attrs
     )
 
 
+#: The scalars of the longest time response stored as attributes: attribute -> field (the
+#: attribute names carry the unit).
+_RESPONSE_ATTRS = dict(
+    p0_n="p0",
+    p0_bar="p0_bar",
+    x_sensor_m="x_sensor",
+    x_force_m="x_force",
+    growth_rate_1_s="growth_rate",
+    growth_frequency_rad_s="growth_frequency",
+    unstable="unstable",
+)
+
+
 def time_response_dataset(runs: Mapping[str, TimeResponse], *, title: str, **attrs):
     """The responses at the IMU of :class:`flexlv.TimeResponse` runs on one time grid.
 
@@ -217,15 +230,7 @@ def time_response_dataset(runs: Mapping[str, TimeResponse], *, title: str, **att
         },
         coords=_run_coords("integrator", runs, "time integrator", longest.time),
         attrs=_dataset_attrs(
-            title=title,
-            p0_n=longest.p0,
-            p0_bar=longest.p0_bar,
-            x_sensor_m=longest.x_sensor,
-            x_force_m=longest.x_force,
-            growth_rate_1_s=longest.growth_rate,
-            growth_frequency_rad_s=longest.growth_frequency,
-            unstable=longest.unstable,
-            **attrs,
+            title=title, **{k: getattr(longest, f) for k, f in _RESPONSE_ATTRS.items()}, **attrs
         ),
     )
     return ds
