@@ -12,8 +12,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+import fault_campaign
 import flexlv
-from fault_campaign import assert_finite, bad_arrays, bad_counts, bad_values, call, hostile_files, no_hang
+from fault_campaign import assert_finite, bad_arrays, bad_counts, bad_values, call
 from flexlv.ascent import Ascent, Tank, dry_structure, example_ascent_table, vehicle_with_propellant
 
 STRUCTURE = flexlv.Vehicle(
@@ -56,14 +57,8 @@ def _tank_sane(t) -> None:
 @settings(max_examples=30)
 @given(v=bad_values())
 def test_tank(name, v):
-    call(
-        "ascent.Tank",
-        Tank,
-        name,
-        dict(name="lox", x_start=6.0, x_end=19.0, capacity=8000.0),
-        v,
-        check=_tank_sane,
-    )
+    kw = dict(name="lox", x_start=6.0, x_end=19.0, capacity=8000.0)
+    call("ascent.Tank", Tank, name, kw, v, check=_tank_sane)
 
 
 @pytest.mark.parametrize("name", ["vehicle", "index", "capacity", "name"])
@@ -144,9 +139,8 @@ def test_vehicle_with_propellant(name, v):
 @given(v=bad_values())
 def test_dry_structure(name, v):
     loaded = vehicle_with_propellant(STRUCTURE, TANKS, [8000.0])
-    call(
-        "ascent.dry_structure", dry_structure, name, dict(loaded=loaded, tanks=TANKS), v, check=_vehicle_sane
-    )
+    kw = dict(loaded=loaded, tanks=TANKS)
+    call("ascent.dry_structure", dry_structure, name, kw, v, check=_vehicle_sane)
 
 
 @pytest.mark.parametrize(
@@ -183,9 +177,13 @@ def _csv_with_cell(good: bytes, value: str) -> bytes:
     return "\n".join(lines).encode("utf-8")
 
 
+def _from_csv(path):
+    return Ascent.from_csv(path, STRUCTURE, TANKS)
+
+
 def test_from_csv_hostile_files(tmp_path):
     good = ASCENT.to_csv(tmp_path / "good.csv").read_bytes()
-    files = hostile_files(tmp_path / "h", good, lambda v: _csv_with_cell(good, v))
+    files = fault_campaign.hostile_files(tmp_path / "h", good, lambda v: _csv_with_cell(good, v))
     lines = {}
     text = good.decode().splitlines()
     for what, content, line in [
@@ -206,28 +204,12 @@ def test_from_csv_hostile_files(tmp_path):
         lines[f"field_{v}"] = 3
     refused = set()
     for what, path in files.items():
-        outcome = call(
-            "ascent.Ascent.from_csv",
-            lambda p: no_hang(Ascent.from_csv, p, STRUCTURE, TANKS),
-            path.name,
-            None,
-            path,
-            check=_ascent_sane,
-        )
-        if outcome != "result":
+        if (
+            fault_campaign.file_call("ascent.Ascent.from_csv", _from_csv, path, _ascent_sane, lines.get(what))
+            != "result"
+        ):
             refused.add(what)
-            if lines.get(what):
-                with pytest.raises(ValueError, match=f"line {lines[what]}"):
-                    no_hang(Ascent.from_csv, path, STRUCTURE, TANKS)
-    assert {
-        "a_folder",
-        "fifo",
-        "dev_zero",
-        "link_to_zero",
-        "link_to_fifo",
-        "sparse_10GB",
-        "big_30MB",
-    } <= refused
+    assert fault_campaign.NEVER_READ <= refused
     assert {"garbage", "utf16", "bad_utf8", "field_nan", "field_inf", "huge_cell", "nul_in_cell"} <= refused
 
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 import os
+from dataclasses import asdict
 
 import control
 import numpy as np
@@ -16,18 +17,8 @@ from hypothesis import strategies as st
 
 import flexlv
 from fault_campaign import assert_finite, bad_arrays, bad_counts, bad_values, call
-from flexlv.flight import (
-    Actuator,
-    Aerodynamics,
-    Engine,
-    Sensor,
-    SloshMode,
-    TransverseForce,
-    example_launcher,
-    nulling_blend,
-    plant,
-    save_mat,
-)
+from flexlv.flight import example_launcher, nulling_blend, plant, save_mat
+from flexlv.flight.parts import Actuator, Aerodynamics, Engine, Sensor, SloshMode, TransverseForce
 
 VEHICLE = flexlv.Vehicle.paper_example()
 L = VEHICLE.length
@@ -37,17 +28,8 @@ PARTS = {
     "Engine": (Engine, dict(x_gimbal=L, mass=100.0, cg_offset=0.5, inertia=10.0)),
     "Actuator": (Actuator, dict(kind="second_order", tau=0.0, omega=50.0, zeta=0.7)),
     "SloshMode": (SloshMode, dict(x_hinge=0.5 * L, mass=500.0, length=0.5, damping=0.01)),
-    "Aerodynamics": (
-        Aerodynamics,
-        dict(
-            dynamic_pressure=2e4,
-            speed=400.0,
-            reference_area=2.0,
-            cn_alpha=2.5,
-            x_cp=5.0,
-            axial_coefficient=0.3,
-        ),
-    ),
+    # a valid part's fields as keyword arguments (dataclasses.asdict)
+    "Aerodynamics": (Aerodynamics, asdict(Aerodynamics(2e4, 400.0, 2.0, 2.5, 5.0, 0.3))),
     "Sensor": (Sensor, dict(kind="attitude", x=2.0, weight=1.0)),
     "TransverseForce": (TransverseForce, dict(x=L, force_per_rad=1e5)),
 }
@@ -89,17 +71,7 @@ PLANT = dict(
     n_modes=2,
     damping=0.005,
 )
-PLANT_NAMES = [
-    "vehicle",
-    "thrust",
-    "engine",
-    "transverse_force",
-    "actuator",
-    "slosh",
-    "aero",
-    "sensors",
-    "damping",
-]
+PLANT_NAMES = [name for name in PLANT if name != "n_modes"]  # the count has its own test
 
 
 @pytest.mark.parametrize("name", PLANT_NAMES)
@@ -188,6 +160,5 @@ def test_save_mat_path(v, tmp_path_factory):
 @settings(max_examples=15)
 @given(v=st.one_of(bad_values(), bad_counts(), bad_arrays()))
 def test_launcher_plant(name, v):
-    call(
-        "Launcher.plant", LAUNCHER.plant, name, dict(max_q=True, n_modes=2, damping=0.005), v, check=_sys_sane
-    )
+    kw = dict(max_q=True, n_modes=2, damping=0.005)
+    call("Launcher.plant", LAUNCHER.plant, name, kw, v, check=_sys_sane)

@@ -15,8 +15,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+import fault_campaign
 import flexlv
-from fault_campaign import assert_finite, bad_arrays, bad_counts, bad_values, call, hostile_files, no_hang
+from fault_campaign import assert_finite, bad_arrays, bad_counts, bad_values, call
 from flexlv.io import (
     parse_real,
     read_bulk,
@@ -81,19 +82,6 @@ def test_read_stick_parameters(entry, fn, check, name, v, run, tmp_path_factory)
     call(entry, fn, name, dict(path=run["bdf"], x_imu=2.5), v, check=check)
 
 
-@settings(max_examples=30)
-@given(v=bad_values())
-def test_read_bulk_path(v, tmp_path_factory):
-    call(
-        "io.read_bulk",
-        read_bulk,
-        "path",
-        {},
-        _path_value(v, tmp_path_factory.mktemp("p")),
-        check=lambda b: None,
-    )
-
-
 @pytest.mark.parametrize("name", ["path", "subcase"])
 @settings(max_examples=30)
 @given(v=st.one_of(bad_values(), bad_counts()))
@@ -101,23 +89,24 @@ def test_read_punch_parameters(name, v, run, tmp_path_factory):
     if name == "path":
         v = _path_value(v, tmp_path_factory.mktemp("p"))
 
-    def check(e):
-        assert_finite(np.asarray(e.eigenvalues))
-
-    call("io.read_punch", read_punch, name, dict(path=run["pch"], subcase=None), v, check=check)
+    call("io.read_punch", read_punch, name, dict(path=run["pch"], subcase=None), v, check=_eigenvalues_sane)
 
 
+def _eigenvalues_sane(t) -> None:
+    assert_finite(np.asarray(t.eigenvalues))
+
+
+@pytest.mark.parametrize(
+    "entry,fn,check",
+    [
+        ("io.read_bulk", read_bulk, lambda b: None),
+        ("io.read_f06_eigenvalues", read_f06_eigenvalues, _eigenvalues_sane),
+    ],
+)
 @settings(max_examples=30)
 @given(v=bad_values())
-def test_read_f06_path(v, tmp_path_factory):
-    call(
-        "io.read_f06_eigenvalues",
-        read_f06_eigenvalues,
-        "path",
-        {},
-        _path_value(v, tmp_path_factory.mktemp("p")),
-        check=lambda t: assert_finite(np.asarray(t.eigenvalues)),
-    )
+def test_reader_path(entry, fn, check, v, tmp_path_factory):
+    call(entry, fn, "path", {}, _path_value(v, tmp_path_factory.mktemp("p")), check=check)
 
 
 MODAL_NAMES = [
@@ -159,23 +148,6 @@ def test_parse_real_message_names_the_text():
 
 
 # -- hostile files ---------------------------------------------------------------------------------
-def _file_call(entry: str, fn, path: Path, check, line: int | None = None) -> str:
-    """``fn(path)`` under the hang guard: a sane result, or a ValueError naming the file (and
-    ``line`` when the fault is on one line)."""
-    name = path.name
-
-    def guarded(p):
-        return no_hang(fn, p)
-
-    outcome = call(entry, guarded, name, None, path, check=check)
-    if outcome != "result" and line is not None:
-        try:
-            no_hang(fn, path)
-        except ValueError as exc:
-            assert f"line {line}" in str(exc), f"{entry}({name}): {exc} does not name line {line}"
-    return outcome
-
-
 def _bulk_with_field(good: bytes, value: str) -> bytes:
     """The deck with the x of its first GRID replaced by ``value`` (small or large field)."""
     lines = good.decode("latin-1").split("\n")
@@ -198,7 +170,7 @@ def _grid_line(data: bytes) -> int:
 
 def test_bulk_readers_hostile_files(run, tmp_path):
     good = run["bdf"].read_bytes()
-    files = hostile_files(tmp_path, good, lambda v: _bulk_with_field(good, v))
+    files = fault_campaign.hostile_files(tmp_path, good, lambda v: _bulk_with_field(good, v))
     # INCLUDE loops, an INCLUDE of a device, of a FIFO and of a folder
     (tmp_path / "loop_a.bdf").write_text("BEGIN BULK\nINCLUDE 'loop_b.bdf'\nENDDATA\n")
     (tmp_path / "loop_b.bdf").write_text("INCLUDE 'loop_a.bdf'\n")
@@ -222,22 +194,14 @@ def test_bulk_readers_hostile_files(run, tmp_path):
     refused = set()
     for what, path in files.items():
         if (
-            _file_call(
+            fault_campaign.file_call(
                 "io.read_vehicle", lambda p: read_vehicle(p, x_imu=2.5), path, _vehicle_sane, lines.get(what)
             )
             != "result"
         ):
             refused.add(what)
-        _file_call("io.read_bulk", read_bulk, path, lambda b: None)
-    assert {
-        "a_folder",
-        "fifo",
-        "dev_zero",
-        "link_to_zero",
-        "link_to_fifo",
-        "sparse_10GB",
-        "big_30MB",
-    } <= refused
+        fault_campaign.file_call("io.read_bulk", read_bulk, path, lambda b: None)
+    assert fault_campaign.NEVER_READ <= refused
     assert {
         "loop_a.bdf",
         "self.bdf",
@@ -261,7 +225,7 @@ def _punch_with_field(good: bytes, value: str) -> bytes:
 
 def test_results_readers_hostile_files(run, tmp_path):
     good = run["pch"].read_bytes()
-    files = hostile_files(tmp_path, good, lambda v: _punch_with_field(good, v))
+    files = fault_campaign.hostile_files(tmp_path, good, lambda v: _punch_with_field(good, v))
     eig = good.decode().split("\n")
     for k, ln in enumerate(eig):
         if ln.startswith("$EIGENVALUE"):
@@ -276,20 +240,22 @@ def test_results_readers_hostile_files(run, tmp_path):
     files["mode_huge"] = tmp_path / "mode_huge"
     refused = set()
     for what, path in files.items():
-        o1 = _file_call("io.read_punch", read_punch, path, lambda e: assert_finite(np.asarray(e.eigenvalues)))
-        o2 = _file_call(
+        o1 = fault_campaign.file_call(
+            "io.read_punch", read_punch, path, lambda e: assert_finite(np.asarray(e.eigenvalues))
+        )
+        o2 = fault_campaign.file_call(
             "io.read_modal_vehicle",
             lambda p: read_modal_vehicle(run["bdf"], results=p, x_imu=2.5),
             path,
             _modal_sane,
         )
-        o3 = _file_call(
+        o3 = fault_campaign.file_call(
             "io.read_f06_eigenvalues",
             read_f06_eigenvalues,
             path,
             lambda t: assert_finite(np.asarray(t.eigenvalues)),
         )
-        o4 = _file_call(
+        o4 = fault_campaign.file_call(
             "io.read_modal_vehicle",
             lambda p: read_modal_vehicle(run["bdf"], results=run["pch"], eigenvalue_table=p, x_imu=2.5),
             path,
@@ -298,24 +264,17 @@ def test_results_readers_hostile_files(run, tmp_path):
         if "result" not in (o1, o2):
             refused.add(what)
         assert o3 != "result" and o4 != "result", f"{what} read as an eigenvalue table"
-    assert {
-        "a_folder",
-        "fifo",
-        "dev_zero",
-        "link_to_zero",
-        "link_to_fifo",
-        "sparse_10GB",
-        "garbage",
-    } <= refused
+    # 30 MB is within the results readers' limit (a punch file of a large model): read or refused
+    assert (fault_campaign.NEVER_READ - {"big_30MB"}) | {"garbage"} <= refused
     assert {"eig_NAN", "eig_INF", "field_nan", "field_inf"} <= refused
 
 
 def test_modal_vehicle_bulk_hostile_files(run, tmp_path):
     """The bulk data of read_modal_vehicle: the same refusals as read_vehicle."""
     good = run["bdf"].read_bytes()
-    files = hostile_files(tmp_path, good)
+    files = fault_campaign.hostile_files(tmp_path, good)
     for path in files.values():
-        _file_call(
+        fault_campaign.file_call(
             "io.read_modal_vehicle",
             lambda p: read_modal_vehicle(p, results=run["pch"], x_imu=2.5),
             path,
