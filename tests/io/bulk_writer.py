@@ -184,7 +184,13 @@ def write_vehicle(
             v = (0.0, 1.0, 0.0) if plane == "xz" else (0.0, 0.0, 1.0)
         ne = elements_per_segment if element_length is None else math.ceil(seg.length / element_length - 1e-9)
         bounds = np.linspace(x, x + seg.length, ne + 1)
-        cuts = sorted({float(b) for b in bounds[1:-1]} | {p for p in xs_pm if x < p < x + seg.length})
+        # a point mass closer to another grid than the 16-column fields resolve sits on that
+        # grid (the deck could not tell the two places apart)
+        tol = 1e-9 * vehicle.length
+        cuts: list[float] = []
+        for c in sorted({float(b) for b in bounds[1:-1]} | {p for p in xs_pm if x < p < x + seg.length}):
+            if c - (cuts[-1] if cuts else x) > tol and x + seg.length - c > tol:
+                cuts.append(c)
         for xe in [*cuts, x + seg.length]:
             g = grid(xe)
             grid_at[xe] = g

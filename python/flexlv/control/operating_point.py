@@ -18,6 +18,24 @@ from flexlv.control.response import LoopEigenvalues, LoopResponse, readonly, wor
 __all__ = ["OperatingPoint", "PlantGuard"]
 
 
+class ThrustOverflowError(ValueError):
+    """A thrust so large that the elastic model's one-sample transition overflows: a ValueError
+    naming the thrust's parameter, with the thrust kept as ``.thrust`` [N] so that a caller that
+    took the thrust under another name can say so (:meth:`renamed`)."""
+
+    def __init__(self, name: str, thrust) -> None:
+        self.thrust = thrust
+        super().__init__(
+            f"{name} = {thrust!r} N is out of range: the elastic model at this thrust grows "
+            "beyond the floating-point range within one control sample (allowed: a thrust whose "
+            "one-sample transition is finite)"
+        )
+
+    def renamed(self, name: str) -> ThrustOverflowError:
+        """The same error naming ``name``."""
+        return ThrustOverflowError(name, self.thrust)
+
+
 class PlantGuard:
     """Turns the core's overflow of the plant's one-sample transition (a thrust so large that the
     elastic model grows by more than the floating-point range over one sample) into a ValueError
@@ -31,11 +49,7 @@ class PlantGuard:
 
     def __exit__(self, typ, exc, tb):
         if typ is not None and issubclass(typ, _core.ConvergenceError) and "matrix exponential" in str(exc):
-            raise ValueError(
-                f"{self.name} = {self.value!r} N is out of range: the elastic model at this thrust grows "
-                "beyond the floating-point range within one control sample (allowed: a thrust whose "
-                "one-sample transition is finite)"
-            ) from None
+            raise ThrustOverflowError(self.name, self.value) from None
         return False
 
 

@@ -43,6 +43,7 @@ import numpy as np
 from flexlv._progress import check_progress
 from flexlv._validate import as_finite_float, as_int, as_real_array
 from flexlv._work import GridWork, check_checkpoint, check_executor, run_grid
+from flexlv.control.operating_point import ThrustOverflowError
 from flexlv.dispersions.parameters import SAMPLING, Target, check_parameters, describe, draw_factors, units_of
 from flexlv.maps.paths import structure_json, vehicle_from_json
 
@@ -421,7 +422,10 @@ def dispersions(
     names = tuple(params)
     targets = {k: [list(t) for t in v[1]] for k, v in params.items()}
     nominal = _nominal_loop(json.dumps(spec, sort_keys=True))
-    f_nom = np.array([nominal.bending_frequency(float(p)) for p in p0])
+    try:
+        f_nom = np.array([nominal.bending_frequency(float(p)) for p in p0])
+    except ThrustOverflowError as e:
+        raise e.renamed("p0s") from None
     args = (p0, nt, f_nom, t_end)
 
     def arguments(s: int, e: int) -> tuple:
