@@ -66,7 +66,6 @@ from flexlv.control.parts import (
 )
 from flexlv.control.response import readonly
 from flexlv.dynamics.vehicle import Vehicle
-from flexlv.flight.parts import Actuator as PlantActuator
 from flexlv.flight.parts import Aerodynamics, Engine, Sensor, SloshMode
 
 __all__ = [
@@ -211,17 +210,17 @@ class FlightPoint:
         """The slosh modes of the tanks that are not empty, in the order of the tanks."""
         return [s for s in self.slosh if s is not None]
 
-    def plant(self, n_modes: int = 4, damping=0.005, actuator: PlantActuator | None = None):
+    def plant(self, n_modes: int = 4, damping=0.005, actuator: Actuator | SecondOrderActuator | None = None):
         """The continuous flight plant (:func:`flexlv.flight.plant`) from the engine angle command
         (``actuator`` default ideal; an engine with mass or inertia needs
-        ``flexlv.flight.Actuator.second_order``)."""
+        :class:`flexlv.SecondOrderActuator`)."""
         from flexlv.flight.plant import plant
 
         return plant(
             self.vehicle,
             self.state.thrust,
             engine=self.engine,
-            actuator=PlantActuator.ideal() if actuator is None else actuator,
+            actuator=actuator,
             slosh=self.present_slosh,
             aero=self.aero,
             sensors=list(self.sensors),

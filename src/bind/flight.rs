@@ -1,5 +1,5 @@
 //! Bindings of the flight plant (docs/theory.md §9): the parts' validation
-//! (`check_engine`, `check_slosh`, `check_aero`, `check_sensor`, `check_actuator`: the ranges live
+//! (`check_engine`, `check_slosh`, `check_aero`, `check_sensor`: the ranges live
 //! in the core), `flight_plant` returning `_core.FlightPlant` (A, B, C, D, named states and
 //! outputs) and `nulling_weights`. Parts arrive as typed objects (any object with the fields).
 use super::closed_loop::PyAirframe;
@@ -73,7 +73,7 @@ pub struct SensorArg {
     weight: f64,
 }
 
-/// An actuator (`flexlv.flight.Actuator`): kind "ideal" | "first_order" | "second_order".
+/// An actuator as `flexlv.flight.plant` hands it over: kind "ideal" | "first_order" | "second_order".
 #[derive(FromPyObject)]
 pub struct ActuatorArg {
     kind: String,
@@ -152,12 +152,6 @@ fn check_aero(aero_: AeroArg) -> PyResult<()> {
 #[pyfunction]
 fn check_sensor(sensor_: SensorArg) -> PyResult<()> {
     sensor(&sensor_, None).map(|_| ())
-}
-
-/// Validates an actuator's fields.
-#[pyfunction]
-fn check_actuator(actuator_: ActuatorArg) -> PyResult<()> {
-    actuator(&actuator_).map(|_| ())
 }
 
 /// The continuous flight plant (docs/theory.md Eq. 9.18–9.19).
@@ -453,6 +447,5 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(check_slosh, m)?)?;
     m.add_function(wrap_pyfunction!(check_aero, m)?)?;
     m.add_function(wrap_pyfunction!(check_sensor, m)?)?;
-    m.add_function(wrap_pyfunction!(check_actuator, m)?)?;
     Ok(())
 }

@@ -135,7 +135,7 @@ def _tail_wags_dog_zeros(al) -> list[tuple[float, float, float]]:
         thrust = fp.state.thrust
         rigid = al.flight_loop(fp.time).at(thrust, elastic=False).plant()
         # the rigid flight plant's centre of mass (an independent build: the flight module's)
-        x_cg = fp.plant(0, actuator=flexlv.flight.Actuator.second_order(2 * math.pi * 8.0, 0.7)).flight.x_cg
+        x_cg = fp.plant(0, actuator=flexlv.SecondOrderActuator(8.0, 0.7)).flight.x_cg
         lg = e.x_gimbal - x_cg
         wz = math.sqrt(thrust * lg / (e.mass * e.cg_offset * lg + e.inertia_about_gimbal))
         zeros = control.zeros(control.ss(rigid.A, rigid.B, rigid.C[:1], rigid.D[:1]))

@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 import flexlv
 from fault_campaign import assert_finite, bad_arrays, bad_counts, bad_values, call
 from flexlv.flight import example_launcher, nulling_blend, plant, save_mat
-from flexlv.flight.parts import Actuator, Aerodynamics, Engine, Sensor, SloshMode, TransverseForce
+from flexlv.flight.parts import Aerodynamics, Engine, Sensor, SloshMode, TransverseForce
 
 VEHICLE = flexlv.Vehicle.paper_example()
 L = VEHICLE.length
@@ -26,7 +26,6 @@ LAUNCHER = example_launcher()
 
 PARTS = {
     "Engine": (Engine, dict(x_gimbal=L, mass=100.0, cg_offset=0.5, inertia=10.0)),
-    "Actuator": (Actuator, dict(kind="second_order", tau=0.0, omega=50.0, zeta=0.7)),
     "SloshMode": (SloshMode, dict(x_hinge=0.5 * L, mass=500.0, length=0.5, damping=0.01)),
     # a valid part's fields as keyword arguments (dataclasses.asdict)
     "Aerodynamics": (Aerodynamics, asdict(Aerodynamics(2e4, 400.0, 2.0, 2.5, 5.0, 0.3))),

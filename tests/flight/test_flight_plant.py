@@ -13,8 +13,8 @@ import pytest
 import scipy.io
 
 import flexlv
+from flexlv import Actuator, SecondOrderActuator
 from flexlv.flight import (
-    Actuator,
     Aerodynamics,
     Engine,
     Sensor,
@@ -45,7 +45,7 @@ def test_tail_wags_dog_zeros_by_python_control():
         v,
         t,
         engine=Engine(xgim, mass=me, cg_offset=le, inertia=ie),
-        actuator=Actuator.second_order(300.0, 0.7),
+        actuator=SecondOrderActuator(300.0 / (2 * math.pi), 0.7),
         sensors=[Sensor("attitude", 10.0)],
         n_modes=0,
     )
@@ -93,7 +93,7 @@ def test_papers_preset_equals_the_loop_plant_of_section_6_5():
         v,
         thrust,
         transverse_force=TransverseForce(v.length, k),
-        actuator=Actuator.first_order(tau),
+        actuator=Actuator(tau),
         n_modes=n,
         damping=0.005,
     )
@@ -149,7 +149,9 @@ def test_nulling_blend_leaves_the_mode_no_residue():
 
     def residue(ss):
         kw = dict(
-            engine=Engine(19.0, 300.0, 0.5, 40.0), actuator=Actuator.second_order(2000.0, 0.7), n_modes=6
+            engine=Engine(19.0, 300.0, 0.5, 40.0),
+            actuator=SecondOrderActuator(2000.0 / (2 * math.pi), 0.7),
+            n_modes=6,
         )
         lam, r = _residues(plant(v, 0.0, sensors=ss, **kw))
         i = np.argmin(np.abs(lam - 1j * w1) + 1e9 * (lam.imag < 0))
@@ -210,8 +212,8 @@ def test_parts_are_validated_by_the_core_and_picklable():
         Aerodynamics(1e4, 0.0, 1.0, 2.0, 5.0)
     with pytest.raises(ValueError, match="sensor kind"):
         Sensor("gyro", 1.0)  # type: ignore[arg-type]
-    with pytest.raises(ValueError, match=r"actuator\.tau = 0"):
-        Actuator.first_order(0.0)
+    with pytest.raises(ValueError, match=r"tau = 0"):
+        Actuator(0.0)
     v = uniform()
     with pytest.raises(ValueError, match=r"sensors\[1\]\.x = 40"):
         plant(v, 1e5, sensors=[Sensor("rate", 1.0), Sensor("rate", 40.0)], n_modes=0)

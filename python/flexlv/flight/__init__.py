@@ -2,7 +2,6 @@
 
 ================================  ==========================================================
 :class:`Engine`                   gimballed engine, tail-wags-dog (theory Eq. 9.5-9.11)
-:class:`Actuator`                 ideal, first- or second-order actuator (Eq. 9.17)
 :class:`SloshMode`                propellant slosh pendulum (Eq. 9.14-9.15)
 :class:`Aerodynamics`             normal force from q, S, CN_alpha at x_cp (Eq. 9.12-9.13)
 :class:`Sensor`                   attitude / rate sensor, blended per kind (Eq. 9.19)
@@ -15,11 +14,10 @@
 """
 
 from flexlv.flight.launcher import Launcher, example_launcher
-from flexlv.flight.parts import Actuator, Aerodynamics, Engine, Sensor, SloshMode, TransverseForce
+from flexlv.flight.parts import Aerodynamics, Engine, Sensor, SloshMode, TransverseForce
 from flexlv.flight.plant import nulling_blend, plant, save_mat
 
 __all__ = [
-    "Actuator",
     "Aerodynamics",
     "Engine",
     "Launcher",

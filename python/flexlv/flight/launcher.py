@@ -19,8 +19,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from flexlv.control.parts import SecondOrderActuator
 from flexlv.dynamics.vehicle import Joint, PointMass, Segment, Vehicle
-from flexlv.flight.parts import Actuator, Aerodynamics, Engine, Sensor, SloshMode
+from flexlv.flight.parts import Aerodynamics, Engine, Sensor, SloshMode
 
 if TYPE_CHECKING:
     import control
@@ -38,7 +39,7 @@ class Launcher:
     vehicle: Vehicle
     thrust: float
     engine: Engine
-    actuator: Actuator
+    actuator: SecondOrderActuator
     slosh: tuple[SloshMode, ...]
     aero: Aerodynamics
     sensors: tuple[Sensor, ...]
@@ -96,7 +97,7 @@ def example_launcher() -> Launcher:
         vehicle=vehicle,
         thrust=LIFT_OFF_THRUST,
         engine=Engine(x_gimbal=68.3, mass=9000.0, cg_offset=1.0, inertia=1.5e4),
-        actuator=Actuator.second_order(omega=2 * math.pi * 8.0, zeta=0.7),
+        actuator=SecondOrderActuator(8.0, 0.7),
         slosh=(
             SloshMode(x_hinge=34.0, mass=12000.0, length=0.9, damping=0.01),
             SloshMode(x_hinge=17.0, mass=3000.0, length=0.8, damping=0.01),

@@ -14,7 +14,7 @@ from typing import Literal
 from flexlv import _core
 from flexlv._validate import as_real
 
-__all__ = ["Actuator", "Aerodynamics", "Engine", "Sensor", "SloshMode", "TransverseForce"]
+__all__ = ["Aerodynamics", "Engine", "Sensor", "SloshMode", "TransverseForce"]
 
 
 def _reals(obj, owner: str, names: tuple[str, ...]) -> None:
@@ -73,44 +73,6 @@ class TransverseForce:
 
     def __post_init__(self):
         _reals(self, "TransverseForce", ("x", "force_per_rad"))
-
-
-@dataclass(frozen=True)
-class Actuator:
-    """The actuator from the command to the engine angle (theory Eq. 9.17).
-
-    ``kind="ideal"``: the engine angle is the input; ``"first_order"``: ``tau`` (s,
-    1e-6 < tau < 1e3); ``"second_order"``: ``omega`` (rad/s, 1e-3 < omega < 1e6) and ``zeta``
-    (0 <= zeta <= 10). An engine with mass or inertia needs the second order (its reaction is
-    driven by the engine's angular acceleration). Rate and angle limits belong to the loop's
-    simulation, not to the linear plant.
-    """
-
-    kind: Literal["ideal", "first_order", "second_order"] = "ideal"
-    tau: float = 0.0
-    omega: float = 0.0
-    zeta: float = 0.0
-
-    def __post_init__(self):
-        if not isinstance(self.kind, str):
-            raise TypeError(f"Actuator.kind must be a str, got {self.kind!r}")
-        _reals(self, "Actuator", ("tau", "omega", "zeta"))
-        _core.check_actuator(self)
-
-    @classmethod
-    def ideal(cls) -> Actuator:
-        """The engine angle is the plant's input."""
-        return cls("ideal")
-
-    @classmethod
-    def first_order(cls, tau: float) -> Actuator:
-        """``tau d(delta)/dt = u - delta``."""
-        return cls("first_order", tau=tau)
-
-    @classmethod
-    def second_order(cls, omega: float, zeta: float) -> Actuator:
-        """``delta'' = omega^2 (u - delta) - 2 zeta omega delta'``."""
-        return cls("second_order", omega=omega, zeta=zeta)
 
 
 @dataclass(frozen=True)

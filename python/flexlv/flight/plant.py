@@ -7,16 +7,19 @@ nulls a bending mode.
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from flexlv import _core
 from flexlv._validate import as_finite_float, as_int, instance, instances
+from flexlv.control.parts import Actuator, SecondOrderActuator, check_part
 from flexlv.dynamics.vehicle import Vehicle, _damping_list
-from flexlv.flight.parts import Actuator, Aerodynamics, Engine, Sensor, SloshMode, TransverseForce
+from flexlv.flight.parts import Aerodynamics, Engine, Sensor, SloshMode, TransverseForce
 from flexlv.io.files import as_path
 
 if TYPE_CHECKING:
@@ -25,13 +28,33 @@ if TYPE_CHECKING:
 __all__ = ["nulling_blend", "plant", "save_mat"]
 
 
+@dataclass(frozen=True)
+class _CoreActuator:
+    """The actuator as the core's flight plant takes it (Eq. 9.17): ``kind`` ``"ideal"``,
+    ``"first_order"`` (``tau``, s) or ``"second_order"`` (``omega`` rad/s, ``zeta``)."""
+
+    kind: str
+    tau: float = 0.0
+    omega: float = 0.0
+    zeta: float = 0.0
+
+    @classmethod
+    def of(cls, part) -> _CoreActuator:
+        if part is None:
+            return cls("ideal")
+        check_part("actuator", part, (Actuator, SecondOrderActuator))
+        if isinstance(part, Actuator):
+            return cls("first_order", tau=part.tau)
+        return cls("second_order", omega=2.0 * math.pi * part.frequency, zeta=part.damping)
+
+
 def plant(
     vehicle: Vehicle,
     thrust: float,
     *,
     engine: Engine | None = None,
     transverse_force: TransverseForce | None = None,
-    actuator: Actuator | None = None,
+    actuator: Actuator | SecondOrderActuator | None = None,
     slosh: Sequence[SloshMode] = (),
     aero: Aerodynamics | None = None,
     sensors: Sequence[Sensor] | None = None,
@@ -56,9 +79,12 @@ def plant(
     transverse_force : TransverseForce, optional
         Instead of the engine, the paper's transverse control force (no thrust terms on the
         rigid body). Give at most one of ``engine`` and ``transverse_force``.
-    actuator : Actuator, optional
-        Default ``Actuator.ideal()``: the input is the engine angle itself. An engine with mass or
-        inertia needs ``Actuator.second_order(omega, zeta)``.
+    actuator : Actuator or SecondOrderActuator, optional
+        The pitch loop's actuator parts (:class:`flexlv.Actuator`, first order ``tau``;
+        :class:`flexlv.SecondOrderActuator`, ``frequency`` in Hz and ``damping``); their rate and
+        deflection limits act in the loop's simulation, not in this linear plant. Default
+        ``None``: ideal, the input is the engine angle itself. An engine with mass or inertia
+        needs the second order (its reaction is driven by the engine's angular acceleration).
     slosh : sequence of SloshMode
         Slosh pendulums (default none); their masses add to the vehicle's.
     aero : Aerodynamics, optional
@@ -97,7 +123,7 @@ def plant(
         engine = Engine(vehicle.length)
     else:
         instance("engine", engine, Engine)
-    act = Actuator.ideal() if actuator is None else instance("actuator", actuator, Actuator)
+    act = _CoreActuator.of(actuator)
     sl = instances("slosh", slosh, SloshMode)
     if aero is not None:
         instance("aero", aero, Aerodynamics)

@@ -117,40 +117,42 @@ pub enum Actuator {
 }
 
 impl Actuator {
-    /// Validates the parameters: 1e-6 < τ < 1e3 s, 1e-3 < ω < 1e6 rad/s, 0 <= ζ <= 10.
+    /// Validates the parameters by the pitch loop's actuator ranges (one rule for both:
+    /// [`crate::pitch::Actuator::with_dynamics`]): τ and the natural frequency ω/2π in Hz and
+    /// the damping ζ of the loop's first- and second-order actuators.
     pub fn validate(&self) -> Result<(), InputError> {
-        match *self {
-            Actuator::Ideal => {}
-            Actuator::FirstOrder { tau } => {
-                check(
-                    "actuator",
-                    None,
-                    "tau",
-                    tau,
-                    tau > 1e-6 && tau < 1e3,
-                    "1e-6 < tau < 1e3 s",
-                )?;
-            }
-            Actuator::SecondOrder { omega, zeta } => {
-                check(
-                    "actuator",
-                    None,
-                    "omega",
-                    omega,
-                    omega > 1e-3 && omega < 1e6,
-                    "1e-3 < omega < 1e6 rad/s",
-                )?;
-                check(
-                    "actuator",
-                    None,
-                    "zeta",
-                    zeta,
-                    (0.0..=10.0).contains(&zeta),
-                    "0 <= zeta <= 10",
-                )?;
-            }
+        let inf = f64::INFINITY;
+        let checked = match *self {
+            Actuator::Ideal => return Ok(()),
+            Actuator::FirstOrder { tau } => crate::pitch::Actuator::new(tau, inf, inf),
+            Actuator::SecondOrder { omega, zeta } => crate::pitch::Actuator::second_order(
+                omega / (2.0 * core::f64::consts::PI),
+                zeta,
+                inf,
+                inf,
+            ),
+        };
+        match checked {
+            Ok(_) => Ok(()),
+            Err(crate::error::CoreError::InvalidParameter {
+                name,
+                allowed,
+                value,
+            }) => Err(InputError {
+                item: "actuator",
+                index: None,
+                field: name,
+                allowed: allowed.to_string(),
+                value,
+            }),
+            Err(e) => Err(InputError {
+                item: "actuator",
+                index: None,
+                field: "dynamics",
+                allowed: e.to_string(),
+                value: f64::NAN,
+            }),
         }
-        Ok(())
     }
 
     /// Number of actuator states (0, 1 or 2).
