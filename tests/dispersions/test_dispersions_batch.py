@@ -101,6 +101,28 @@ def test_one_core_call_matches_the_loop_sample_by_sample(case):
                 np.testing.assert_allclose(got, v, rtol=1e-7, atol=1e-9, err_msg=f"sample {i}: {k}")
 
 
+def test_batch_margins_are_the_loops_margins(case):
+    """The rigid margins of a chunk (one search per thrust shared by the three notch options, on
+    the margins' grid up to the rigid band) are ``PitchLoop.margins`` of the same perturbed loop:
+    the same evaluations and bisections, so equal but for the thrust's round trip through P0_bar
+    into the elastic model (1e-10 relative; the margins' own search tolerance is 1e-13 in
+    frequency)."""
+    spec, targets, names, factors, f_nom, out = case
+    for i in np.flatnonzero(~out["failed"])[:3]:
+        loop = _build_loop(spec, targets, dict(zip(names, factors[i])))
+        for a, p in enumerate(P0S):
+            for b, notch in enumerate(NOTCHES):
+                if notch == "none":
+                    m = loop.margins([p], None)
+                else:
+                    m = loop.margins([p], "fixed", notch_frequency=out["notch_frequency"][i, a, b])
+                for k in ("gain_margin_db", "phase_margin_deg", "delay_margin_s"):
+                    np.testing.assert_allclose(
+                        out[k][i, a, b], getattr(m, k)[0], rtol=1e-10, err_msg=f"sample {i}, {notch}: {k}"
+                    )
+                assert np.isfinite(out["phase_margin_deg"][i, a, b])
+
+
 def test_failed_samples_have_a_reason_by_code(case):
     _, _, names, factors, _, out = case
     failed = out["failed"]

@@ -20,12 +20,10 @@
 
 use crate::parallel::Cancel;
 
-use faer::Mat;
-
 use super::config::{LoopConfig, NotchMode};
 use super::defaults::vehicle_defaults;
 use super::elastic::ElasticModel;
-use super::margins::{margins_and_eigenvalues, MarginCriteria};
+use super::margins::{modes_of_poles, structural_poles, MarginCriteria, RigidMarginSearch};
 use super::plant::Airframe;
 use super::sim::{sample_count, ClosedLoop};
 use crate::error::{check_open, CoreError, CoreResult};
@@ -317,21 +315,7 @@ struct Sample {
 
 /// Open-loop elastic poles of `[[0, I], [−K, −C]]` (re, im).
 fn elastic_poles(e: &ElasticModel) -> CoreResult<Vec<(f64, f64)>> {
-    let n = e.n_modes();
-    let (k, c) = (e.stiffness(), e.damping());
-    let a = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| {
-        if i < n {
-            f64::from(u8::from(j == n + i))
-        } else if j < n {
-            -k[(i - n) * n + j]
-        } else {
-            -c[(i - n) * n + j - n]
-        }
-    });
-    let ev = a.eigenvalues().map_err(|_| CoreError::NoConvergence {
-        what: "open-loop elastic eigenvalues",
-    })?;
-    Ok(ev.iter().map(|z| (z.re, z.im)).collect())
+    structural_poles(e.n_modes(), e.stiffness(), e.damping())
 }
 
 /// `(stable, σ, f)` of the eigenvalue of largest |z|: `σ = fs·ln|z|`, `f = fs·|arg z|/(2π)`.
@@ -521,8 +505,13 @@ impl DispersionCase<'_> {
             };
             out.structural_growth[i * np + a] =
                 poles.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
-            let airframe =
+            let mut airframe =
                 Airframe::paper(&smp.off.rigid, s.force_per_rad, Some(&e)).map_err(num)?;
+            // the modes the margins assess, from the poles above (those `Airframe::modes` would
+            // compute from the same matrix), and one margin search for the three options
+            airframe.modes = modes_of_poles(e.n_modes(), &poles);
+            let search =
+                RigidMarginSearch::new(&smp.off, &airframe, &self.criteria).map_err(num)?;
             for (b, notch) in self.notches.iter().enumerate() {
                 let (cfg, centre, diverged) = match notch {
                     NotchOption::None => (smp.off, None, false),
@@ -544,8 +533,7 @@ impl DispersionCase<'_> {
                     }
                 };
                 // the margins' own closed-loop eigenvalues: those of `analyse` (one matrix)
-                let (m, z) = margins_and_eigenvalues(&cfg, &airframe, centre, &self.criteria)
-                    .map_err(num)?;
+                let (m, z) = search.evaluate(&cfg, centre).map_err(num)?;
                 let (stable, g, gf) = worst(&z, fs);
                 let q = (i * np + a) * nn + b;
                 out.stable[q] = stable && !diverged;

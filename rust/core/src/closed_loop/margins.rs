@@ -19,20 +19,28 @@
 //!   gain, |PM| is the distance judged by the criterion). The criteria (defaults 6 dB / 30° rigid,
 //!   6 dB / 30° bending) are configurable.
 //!
-//! Crossings are located on a logarithmic grid refined around every mode, then bisected to a
-//! relative frequency tolerance of 1e-13.
+//! `L` is the structured transfer of the loop without notch ([`LoopTransfer`], checked against
+//! that loop's state space) times the notch biquad, or the state space of the whole loop where
+//! the structured form is not exact. Crossings are located on a logarithmic grid refined around
+//! every mode, then bisected to a relative frequency tolerance of 1e-13. [`RigidMarginSearch`] gives the rigid margins alone
+//! (the grid up to the rigid band) for several notch settings of one loop, sharing the loop's
+//! response without notch.
 
 // dense index loops over small matrices read as the equations they implement
 #![allow(clippy::needless_range_loop)]
 
+use std::borrow::Cow;
+
 use faer::Mat;
 use nalgebra::Complex;
 
-use super::config::LoopConfig;
+use super::config::{LoopConfig, NotchMode};
 use super::elastic::ElasticModel;
-use super::open_loop::{open_loop, open_loop_transfer, FrequencyResponse, LoopTransfer};
+use super::open_loop::{open_loop, open_loop_transfer, FrequencyResponse, LoopTransfer, OpenLoop};
 use super::plant::Airframe;
 use crate::error::{check_open, CoreError, CoreResult};
+use crate::notch::NotchCoefficients;
+use crate::pitch::Biquad;
 
 /// The criteria a margin is judged by, and the rigid-band split.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -167,9 +175,8 @@ pub fn elastic_modes(elastic: &ElasticModel) -> CoreResult<Vec<(f64, f64)>> {
     structural_modes(elastic.n_modes(), elastic.stiffness(), elastic.damping())
 }
 
-/// The poles `(frequency [Hz], damping ratio)` of `η̈ + C·η̇ + K·η = 0` (K, C row-major n×n), as
-/// [`elastic_modes`].
-pub fn structural_modes(n: usize, k: &[f64], c: &[f64]) -> CoreResult<Vec<(f64, f64)>> {
+/// Open-loop elastic poles `(re, im)` of `[[0, I], [−K, −C]]` (K, C row-major n×n), every one.
+pub fn structural_poles(n: usize, k: &[f64], c: &[f64]) -> CoreResult<Vec<(f64, f64)>> {
     let a = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| {
         if i < n {
             f64::from(u8::from(j == n + i))
@@ -182,7 +189,13 @@ pub fn structural_modes(n: usize, k: &[f64], c: &[f64]) -> CoreResult<Vec<(f64, 
     let ev = a.eigenvalues().map_err(|_| CoreError::NoConvergence {
         what: "open-loop elastic eigenvalues",
     })?;
-    let mut s: Vec<(f64, f64)> = ev.iter().map(|e| (e.re, e.im)).collect();
+    Ok(ev.iter().map(|e| (e.re, e.im)).collect())
+}
+
+/// The modes `(frequency [Hz], damping ratio)` of the `2n` structural poles `poles` (re, im), as
+/// [`structural_modes`].
+pub fn modes_of_poles(n: usize, poles: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let mut s = poles.to_vec();
     // one per conjugate pair: the upper half plane, then the real ones paired by magnitude
     s.sort_by(|a, b| b.1.total_cmp(&a.1));
     let mut out: Vec<(f64, f64)> = s
@@ -199,7 +212,13 @@ pub fn structural_modes(n: usize, k: &[f64], c: &[f64]) -> CoreResult<Vec<(f64, 
     }
     out.sort_by(|a, b| a.0.total_cmp(&b.0));
     out.truncate(n);
-    Ok(out)
+    out
+}
+
+/// The poles `(frequency [Hz], damping ratio)` of `η̈ + C·η̇ + K·η = 0` (K, C row-major n×n), as
+/// [`elastic_modes`].
+pub fn structural_modes(n: usize, k: &[f64], c: &[f64]) -> CoreResult<Vec<(f64, f64)>> {
+    Ok(modes_of_poles(n, &structural_poles(n, k, c)?))
 }
 
 fn wrap_pm(l: Complex<f64>) -> f64 {
@@ -211,25 +230,54 @@ fn gain_db(l: Complex<f64>) -> f64 {
     20.0 * l.norm().log10()
 }
 
-/// The fast structured evaluation, or the state space when the modal form is not exact.
-enum Evaluator {
-    Modal(Box<LoopTransfer>),
+/// `(b0 + b1 z⁻¹ + b2 z⁻²)/(1 + a1 z⁻¹ + a2 z⁻²)` at `z⁻¹ = zi`, in the order of operations of
+/// [`LoopTransfer::at`].
+#[inline]
+fn biquad_at(bq: &Biquad, zi: Complex<f64>) -> Complex<f64> {
+    let num = zi * (zi * bq.b[2] + bq.b[1]) + bq.b[0];
+    let den = zi * (zi * bq.a[1] + bq.a[0]) + 1.0;
+    num / den
+}
+
+/// How `L` is evaluated: the structured transfer of the loop without notch ([`LoopTransfer`],
+/// checked against that loop's state space) times the notch's biquad, or the state space of the
+/// whole loop where the structured form is not exact (see [`evaluator`]).
+enum Evaluator<'a> {
+    Structured {
+        base: Cow<'a, LoopTransfer>,
+        notch: Option<Biquad>,
+        period: f64,
+    },
     StateSpace(FrequencyResponse),
 }
 
-impl Evaluator {
+impl Evaluator<'_> {
     #[inline]
     fn at(&mut self, f: f64) -> Complex<f64> {
         match self {
-            Evaluator::Modal(t) => t.at(f),
+            Evaluator::Structured {
+                base,
+                notch,
+                period,
+            } => match notch {
+                None => base.at(f),
+                Some(n) => base.at(f) * notch_factor(n, f, *period),
+            },
             Evaluator::StateSpace(r) => r.at(f),
         }
     }
 }
 
+/// The notch biquad's response at `f` [Hz] (sample period `period` [s]).
+#[inline]
+fn notch_factor(notch: &Biquad, f: f64, period: f64) -> Complex<f64> {
+    let w = 2.0 * core::f64::consts::PI * f * period;
+    biquad_at(notch, Complex::new(w.cos(), -w.sin()))
+}
+
 /// Bisection of a sign change of `g` on [a, b] (g(a)·g(b) < 0).
 fn bisect(
-    fr: &mut Evaluator,
+    fr: &mut Evaluator<'_>,
     mut a: f64,
     mut b: f64,
     g: impl Fn(Complex<f64>) -> f64,
@@ -259,66 +307,66 @@ struct Crossing {
     l: Complex<f64>,
 }
 
-/// Margins at one configuration: `cfg` around `airframe` (its `modes` are the bending modes
-/// assessed), the notch frozen at `notch_frequency` (see [`open_loop`]).
-pub fn margins(
-    cfg: &LoopConfig,
-    airframe: &Airframe,
-    notch_frequency: Option<f64>,
-    criteria: &MarginCriteria,
-) -> CoreResult<LoopMargins> {
-    margins_and_eigenvalues(cfg, airframe, notch_frequency, criteria).map(|(m, _)| m)
-}
-
-/// [`margins`] and the discrete closed-loop eigenvalues z (re, im) it computed on the way (the
-/// same as [`super::analyse`]'s, from the same matrix), for callers that need both.
-pub fn margins_and_eigenvalues(
-    cfg: &LoopConfig,
-    airframe: &Airframe,
-    notch_frequency: Option<f64>,
-    criteria: &MarginCriteria,
-) -> CoreResult<(LoopMargins, Vec<(f64, f64)>)> {
-    criteria.validate()?;
-    let ol = open_loop(cfg, airframe, notch_frequency)?;
+/// The closed-loop eigenvalues z (re, im) of the open loop `ol` closed by negative unit feedback.
+fn closed_loop_eigenvalues(ol: &OpenLoop) -> CoreResult<Vec<(f64, f64)>> {
     let n = ol.dim;
     let m = ol.closed_loop_matrix();
     let mat = Mat::<f64>::from_fn(n, n, |i, j| m[i * n + j]);
     let ev = mat.eigenvalues().map_err(|_| CoreError::NoConvergence {
         what: "closed-loop eigenvalues",
     })?;
-    let spectral_radius = ev.iter().map(|e| e.re.hypot(e.im)).fold(0.0, f64::max);
-    let fs = cfg.fs;
+    Ok(ev.iter().map(|e| (e.re, e.im)).collect())
+}
+
+/// `|f − fs·round(f/fs)|`: where a mode at `f` appears in the sampled loop [Hz].
+fn alias(f: f64, fs: f64) -> f64 {
+    let r = f - fs * (f / fs).round();
+    r.abs()
+}
+
+/// The upper end of the rigid band [Hz]: `rigid_band_fraction · f₁` (at most 0.999·fs/2).
+fn rigid_band_of(fs: f64, modes: &[(f64, f64)], criteria: &MarginCriteria) -> f64 {
     let nyq = 0.5 * fs;
-    let modes = airframe.modes()?;
-    let alias = |f: f64| {
-        let r = f - fs * (f / fs).round();
-        r.abs()
-    };
     let f1 = modes
         .iter()
         .map(|(f, _)| *f)
         .filter(|f| *f > 0.0)
         .fold(f64::INFINITY, f64::min);
-    let rigid_band = if f1.is_finite() {
+    if f1.is_finite() {
         (criteria.rigid_band_fraction * f1).min(nyq * 0.999)
     } else {
         nyq * 0.999
-    };
-    // grid: log-spaced rigid and elastic bands, refined around every mode's alias
+    }
+}
+
+/// The grid of the crossing search: log-spaced rigid (501 points) and elastic (1201) bands,
+/// refined around every mode's alias (49 points each), sorted, without repeats. `rigid_only`:
+/// the same grid up to and including its first point at or above `rigid_band` (every interval
+/// in which a rigid crossing can lie, so that the rigid margins are those of the whole grid).
+fn margin_grid(fs: f64, modes: &[(f64, f64)], rigid_band: f64, rigid_only: bool) -> Vec<f64> {
+    let nyq = 0.5 * fs;
     let f_lo = 1e-6 * fs;
     let f_hi = nyq * (1.0 - 1e-9);
-    let mut grid: Vec<f64> = Vec::with_capacity(3000);
-    let log_span = |a: f64, b: f64, k: usize, out: &mut Vec<f64>| {
+    let mut grid: Vec<f64> = Vec::with_capacity(if rigid_only { 1000 } else { 3000 });
+    let log_span = |a: f64, b: f64, k: usize, upto: usize, out: &mut Vec<f64>| {
         let (la, lb) = (a.ln(), b.ln());
-        for i in 0..=k {
+        for i in 0..=k.min(upto) {
             out.push((la + (lb - la) * i as f64 / k as f64).exp());
         }
     };
-    log_span(f_lo, rigid_band, 500, &mut grid);
-    log_span(rigid_band, f_hi, 1200, &mut grid);
-    for &(f, z) in &modes {
+    log_span(f_lo, rigid_band, 500, 500, &mut grid);
+    // the elastic band's first two points: the only ones that may be the first at or above
+    // `rigid_band` (its first is `rigid_band` to round-off)
+    log_span(
+        rigid_band,
+        f_hi,
+        1200,
+        if rigid_only { 1 } else { 1200 },
+        &mut grid,
+    );
+    for &(f, z) in modes {
         if f > 0.0 {
-            let fa = alias(f);
+            let fa = alias(f, fs);
             let half = (12.0 * z.max(2e-4) * f).min(0.3 * fa);
             for i in 0..=48 {
                 let v = fa - half + 2.0 * half * i as f64 / 48.0;
@@ -330,12 +378,21 @@ pub fn margins_and_eigenvalues(
     }
     grid.sort_by(f64::total_cmp);
     grid.dedup();
-    let mut check = ol.response();
-    let mut fr = match open_loop_transfer(cfg, airframe, notch_frequency, &mut check)? {
-        Some(t) => Evaluator::Modal(Box::new(t)),
-        None => Evaluator::StateSpace(check),
-    };
-    let vals: Vec<Complex<f64>> = grid.iter().map(|&f| fr.at(f)).collect();
+    if rigid_only {
+        if let Some(k) = grid.iter().position(|&f| f >= rigid_band) {
+            grid.truncate(k + 1);
+        }
+    }
+    grid
+}
+
+/// The gain (|L| = 1) and phase (Im L = 0, Re L < 0) crossings between neighbours of `grid`
+/// (`vals` = L on it), bisected on `fr`.
+fn crossings(
+    fr: &mut Evaluator<'_>,
+    grid: &[f64],
+    vals: &[Complex<f64>],
+) -> (Vec<Crossing>, Vec<Crossing>) {
     let mut gain_x = Vec::new();
     let mut phase_x = Vec::new();
     for i in 1..grid.len() {
@@ -345,17 +402,49 @@ pub fn margins_and_eigenvalues(
         }
         let (g0, g1) = (l0.norm_sqr() - 1.0, l1.norm_sqr() - 1.0);
         if (g0 < 0.0) != (g1 < 0.0) {
-            let (f, l) = bisect(&mut fr, grid[i - 1], grid[i], |l| l.norm_sqr() - 1.0);
+            let (f, l) = bisect(fr, grid[i - 1], grid[i], |l| l.norm_sqr() - 1.0);
             gain_x.push(Crossing { f, l });
         }
         if (l0.im < 0.0) != (l1.im < 0.0) && (l0.re < 0.0 || l1.re < 0.0) {
-            let (f, l) = bisect(&mut fr, grid[i - 1], grid[i], |l| l.im);
+            let (f, l) = bisect(fr, grid[i - 1], grid[i], |l| l.im);
             if l.re < 0.0 {
                 phase_x.push(Crossing { f, l });
             }
         }
     }
-    // rigid band
+    (gain_x, phase_x)
+}
+
+/// The rigid margins of the loop at one configuration (see the module docs): what a dispersion
+/// sample keeps, the same values as the rigid fields of [`LoopMargins`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RigidMargins {
+    /// upper rigid gain margin [dB] (+inf: no phase crossover with |L| < 1 in the rigid band)
+    pub gain_margin_db: f64,
+    /// its frequency [Hz] (NaN: none)
+    pub gain_margin_hz: f64,
+    /// lower rigid gain margin [dB], ≤ 0 (−inf: none)
+    pub lower_gain_margin_db: f64,
+    /// its frequency [Hz] (NaN: none)
+    pub lower_gain_margin_hz: f64,
+    /// rigid phase margin [deg] (NaN: no gain crossover in the rigid band)
+    pub phase_margin_deg: f64,
+    /// the rigid gain crossover [Hz] (NaN: none)
+    pub crossover_hz: f64,
+    /// delay margin PM/(2π f_c) [s] (0 if PM ≤ 0, NaN without a crossover)
+    pub delay_margin_s: f64,
+    /// upper end of the rigid band [Hz]
+    pub rigid_band_hz: f64,
+    /// the rigid margins meet the criteria
+    pub rigid_meets_criteria: bool,
+}
+
+fn rigid_margins_of(
+    gain_x: &[Crossing],
+    phase_x: &[Crossing],
+    rigid_band: f64,
+    criteria: &MarginCriteria,
+) -> RigidMargins {
     let mut pm = f64::NAN;
     let mut fc = f64::NAN;
     for c in gain_x.iter().filter(|c| c.f < rigid_band) {
@@ -383,20 +472,123 @@ pub fn margins_and_eigenvalues(
     } else {
         (pm.max(0.0)).to_radians() / (2.0 * core::f64::consts::PI * fc)
     };
-    let rigid_meets_criteria = pm >= criteria.rigid_phase_deg
-        && gm_up >= criteria.rigid_gain_db
-        && gm_lo <= -criteria.rigid_gain_db;
+    RigidMargins {
+        gain_margin_db: gm_up,
+        gain_margin_hz: f_up,
+        lower_gain_margin_db: gm_lo,
+        lower_gain_margin_hz: f_lo_gm,
+        phase_margin_deg: pm,
+        crossover_hz: fc,
+        delay_margin_s,
+        rigid_band_hz: rigid_band,
+        rigid_meets_criteria: pm >= criteria.rigid_phase_deg
+            && gm_up >= criteria.rigid_gain_db
+            && gm_lo <= -criteria.rigid_gain_db,
+    }
+}
+
+/// The notch of `cfg` frozen at `notch_frequency` (see [`open_loop`]): `(f0, bandwidth)`.
+fn notch_of(cfg: &LoopConfig, notch_frequency: Option<f64>) -> Option<(f64, f64)> {
+    match cfg.notch {
+        NotchMode::Off => None,
+        NotchMode::Fixed { f0, bandwidth } => Some((notch_frequency.unwrap_or(f0), bandwidth)),
+        NotchMode::Adaptive(a) => Some((notch_frequency.unwrap_or(a.f0), a.bandwidth)),
+    }
+}
+
+/// The notch biquad of `cfg` frozen at `notch_frequency` (`None`: no notch), as the open loop
+/// builds it.
+fn notch_biquad(cfg: &LoopConfig, notch_frequency: Option<f64>) -> CoreResult<Option<Biquad>> {
+    match notch_of(cfg, notch_frequency) {
+        None => Ok(None),
+        Some((f0, bw)) => {
+            let c = NotchCoefficients::new(f0, bw, cfg.fs)?;
+            Ok(Some(Biquad::from_ba(c.b(), c.a())))
+        }
+    }
+}
+
+/// `cfg` without its notch.
+fn without_notch(cfg: &LoopConfig) -> LoopConfig {
+    LoopConfig {
+        notch: NotchMode::Off,
+        ..*cfg
+    }
+}
+
+/// The structured transfer of `cfg` without notch around `airframe`, checked against the state
+/// space of that loop by [`open_loop_transfer`] (`None`: not exact there).
+fn base_transfer(cfg: &LoopConfig, airframe: &Airframe) -> CoreResult<Option<LoopTransfer>> {
+    let off = without_notch(cfg);
+    let mut check = open_loop(&off, airframe, None)?.response();
+    open_loop_transfer(&off, airframe, None, &mut check)
+}
+
+/// The evaluator of `L` for `cfg` around `airframe` with the notch frozen at `notch_frequency`
+/// (`ol` its open loop): the structured transfer of the loop without notch times the notch
+/// biquad (`L = L₀·N`: the loop's filters multiply, [`LoopTransfer`]) where the structured form
+/// is exact — checked on the loop without notch, whose response has no notch zero to spoil a
+/// relative comparison — else the state space of `ol`.
+fn evaluator(
+    cfg: &LoopConfig,
+    airframe: &Airframe,
+    notch_frequency: Option<f64>,
+    ol: &OpenLoop,
+) -> CoreResult<Evaluator<'static>> {
+    let notch = notch_biquad(cfg, notch_frequency)?;
+    Ok(match base_transfer(cfg, airframe)? {
+        Some(t) => Evaluator::Structured {
+            base: Cow::Owned(t),
+            notch,
+            period: 1.0 / cfg.fs,
+        },
+        None => Evaluator::StateSpace(ol.response()),
+    })
+}
+
+/// Margins at one configuration: `cfg` around `airframe` (its `modes` are the bending modes
+/// assessed), the notch frozen at `notch_frequency` (see [`open_loop`]).
+pub fn margins(
+    cfg: &LoopConfig,
+    airframe: &Airframe,
+    notch_frequency: Option<f64>,
+    criteria: &MarginCriteria,
+) -> CoreResult<LoopMargins> {
+    margins_and_eigenvalues(cfg, airframe, notch_frequency, criteria).map(|(m, _)| m)
+}
+
+/// [`margins`] and the discrete closed-loop eigenvalues z (re, im) it computed on the way (the
+/// same as [`super::analyse`]'s, from the same matrix), for callers that need both.
+pub fn margins_and_eigenvalues(
+    cfg: &LoopConfig,
+    airframe: &Airframe,
+    notch_frequency: Option<f64>,
+    criteria: &MarginCriteria,
+) -> CoreResult<(LoopMargins, Vec<(f64, f64)>)> {
+    criteria.validate()?;
+    let ol = open_loop(cfg, airframe, notch_frequency)?;
+    let z = closed_loop_eigenvalues(&ol)?;
+    let spectral_radius = z.iter().map(|e| e.0.hypot(e.1)).fold(0.0, f64::max);
+    let fs = cfg.fs;
+    let nyq = 0.5 * fs;
+    let modes = airframe.modes()?;
+    let rigid_band = rigid_band_of(fs, &modes, criteria);
+    let grid = margin_grid(fs, &modes, rigid_band, false);
+    let mut fr = evaluator(cfg, airframe, notch_frequency, &ol)?;
+    let vals: Vec<Complex<f64>> = grid.iter().map(|&f| fr.at(f)).collect();
+    let (gain_x, phase_x) = crossings(&mut fr, &grid, &vals);
+    let rigid = rigid_margins_of(&gain_x, &phase_x, rigid_band, criteria);
     // bending cells
     let mut order: Vec<(usize, f64)> = modes
         .iter()
         .enumerate()
-        .filter(|(_, (f, _))| *f > 0.0 && alias(*f) > rigid_band)
-        .map(|(i, (f, _))| (i, alias(*f)))
+        .filter(|(_, (f, _))| *f > 0.0 && alias(*f, fs) > rigid_band)
+        .map(|(i, (f, _))| (i, alias(*f, fs)))
         .collect();
     order.sort_by(|a, b| a.1.total_cmp(&b.1));
     let nan_mode = |f: f64| ModeMargin {
         frequency_hz: f,
-        alias_hz: if f > 0.0 { alias(f) } else { f64::NAN },
+        alias_hz: if f > 0.0 { alias(f, fs) } else { f64::NAN },
         peak_frequency_hz: f64::NAN,
         peak_gain_db: f64::NAN,
         peak_phase_deg: f64::NAN,
@@ -491,22 +683,119 @@ pub fn margins_and_eigenvalues(
             meets_criterion: meets,
         };
     }
-    let z = ev.iter().map(|e| (e.re, e.im)).collect();
     let m = LoopMargins {
         stable: spectral_radius < 1.0,
         spectral_radius,
-        gain_margin_db: gm_up,
-        gain_margin_hz: f_up,
-        lower_gain_margin_db: gm_lo,
-        lower_gain_margin_hz: f_lo_gm,
-        phase_margin_deg: pm,
-        crossover_hz: fc,
-        delay_margin_s,
-        rigid_band_hz: rigid_band,
-        rigid_meets_criteria,
+        gain_margin_db: rigid.gain_margin_db,
+        gain_margin_hz: rigid.gain_margin_hz,
+        lower_gain_margin_db: rigid.lower_gain_margin_db,
+        lower_gain_margin_hz: rigid.lower_gain_margin_hz,
+        phase_margin_deg: rigid.phase_margin_deg,
+        crossover_hz: rigid.crossover_hz,
+        delay_margin_s: rigid.delay_margin_s,
+        rigid_band_hz: rigid.rigid_band_hz,
+        rigid_meets_criteria: rigid.rigid_meets_criteria,
         modes: out_modes,
     };
     Ok((m, z))
+}
+
+/// The rigid margins ([`RigidMargins`]) and closed-loop eigenvalues of one loop at one airframe
+/// for several notch settings, the work they share done once (the dispersions' search).
+///
+/// The rigid margins need the crossings below the rigid band only: the search evaluates the
+/// margins' grid up to its first point at or above the band (≈ 500 of ≈ 2100 frequencies) and
+/// bisects the same intervals as [`margins`], so the rigid values are those of [`margins`]. The
+/// loop's response without notch, `L₀`, is evaluated once on that grid (the structured
+/// [`LoopTransfer`] of the configuration without notch, checked against its state space as
+/// [`margins`] checks it); a configuration that differs from it only by a notch biquad `N` has
+/// `L = L₀·N` (the filters of [`LoopTransfer`] multiply), so its search costs a product per grid
+/// point and its bisections. The closed-loop eigenvalues are each configuration's own
+/// ([`open_loop`], one eigen-solve). A configuration that differs otherwise, or a loop without the
+/// structured form, is searched on its own evaluator, as [`margins`] does.
+pub struct RigidMarginSearch<'a> {
+    off: LoopConfig,
+    airframe: &'a Airframe,
+    criteria: MarginCriteria,
+    rigid_band: f64,
+    grid: Vec<f64>,
+    base: Option<(LoopTransfer, Vec<Complex<f64>>)>,
+}
+
+impl<'a> RigidMarginSearch<'a> {
+    /// The search around `airframe` for configurations like `off` (`off.notch` is ignored: the
+    /// shared response is that of `off` without notch).
+    ///
+    /// # Errors
+    /// The criteria, the configuration, or the airframe's modes (see [`margins`]).
+    pub fn new(
+        off: &LoopConfig,
+        airframe: &'a Airframe,
+        criteria: &MarginCriteria,
+    ) -> CoreResult<Self> {
+        criteria.validate()?;
+        let off = without_notch(off);
+        let modes = airframe.modes()?;
+        let rigid_band = rigid_band_of(off.fs, &modes, criteria);
+        let grid = margin_grid(off.fs, &modes, rigid_band, true);
+        let base = base_transfer(&off, airframe)?.map(|t| {
+            let vals = grid.iter().map(|&f| t.at(f)).collect();
+            (t, vals)
+        });
+        Ok(Self {
+            off,
+            airframe,
+            criteria: *criteria,
+            rigid_band,
+            grid,
+            base,
+        })
+    }
+
+    /// The rigid margins and closed-loop eigenvalues z (re, im) of `cfg`, the notch frozen at
+    /// `notch_frequency` (as [`margins_and_eigenvalues`]).
+    ///
+    /// # Errors
+    /// As [`margins_and_eigenvalues`].
+    pub fn evaluate(
+        &self,
+        cfg: &LoopConfig,
+        notch_frequency: Option<f64>,
+    ) -> CoreResult<(RigidMargins, Vec<(f64, f64)>)> {
+        let ol = open_loop(cfg, self.airframe, notch_frequency)?;
+        let z = closed_loop_eigenvalues(&ol)?;
+        let (gain_x, phase_x) = match &self.base {
+            Some((base, vals)) if without_notch(cfg) == self.off => {
+                let notch = notch_biquad(cfg, notch_frequency)?;
+                let period = 1.0 / cfg.fs;
+                let mut fr = Evaluator::Structured {
+                    base: Cow::Borrowed(base),
+                    notch,
+                    period,
+                };
+                match notch {
+                    None => crossings(&mut fr, &self.grid, vals),
+                    Some(n) => {
+                        // the products `Evaluator::at` forms, on the values of L₀ kept
+                        let v: Vec<Complex<f64>> = self
+                            .grid
+                            .iter()
+                            .zip(vals)
+                            .map(|(&f, l)| l * notch_factor(&n, f, period))
+                            .collect();
+                        crossings(&mut fr, &self.grid, &v)
+                    }
+                }
+            }
+            _ => {
+                let mut fr = evaluator(cfg, self.airframe, notch_frequency, &ol)?;
+                let vals: Vec<Complex<f64>> = self.grid.iter().map(|&f| fr.at(f)).collect();
+                crossings(&mut fr, &self.grid, &vals)
+            }
+        };
+        let rigid = rigid_margins_of(&gain_x, &phase_x, self.rigid_band, &self.criteria);
+        Ok((rigid, z))
+    }
 }
 
 /// [`margins`] for many airframes (one per operating point) and notch frequencies, in parallel
@@ -553,7 +842,8 @@ pub fn margins_batch_until(
 }
 
 /// The open-loop frequency response at the frequencies `f_hz` [Hz] (the structured evaluation of
-/// [`open_loop_transfer`], or the state space when that check fails).
+/// loop without notch times the notch, or the state space when the structured form is not
+/// exact; see [`margins`]).
 pub fn frequency_response(
     cfg: &LoopConfig,
     airframe: &Airframe,
@@ -567,10 +857,112 @@ pub fn frequency_response(
         });
     }
     let ol = open_loop(cfg, airframe, notch_frequency)?;
-    let mut check = ol.response();
-    let mut fr = match open_loop_transfer(cfg, airframe, notch_frequency, &mut check)? {
-        Some(t) => Evaluator::Modal(Box::new(t)),
-        None => Evaluator::StateSpace(check),
-    };
+    let mut fr = evaluator(cfg, airframe, notch_frequency, &ol)?;
     Ok(f_hz.iter().map(|&f| fr.at(f)).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::closed_loop::AdaptiveNotchConfig;
+    use crate::pitch::{Actuator, Controller, RigidPitch};
+    use crate::vehicle::{Joint, Segment, Vehicle, VehicleRitz};
+
+    /// The paper's loop around its vehicle at `p0_bar` EI/L² (`kr_factor` on the joint).
+    fn paper(p0_bar: f64, kr_factor: f64) -> (LoopConfig, Airframe) {
+        let (ei, m, l) = (8.1997e10, 1500.0, 20.0);
+        let seg = |length| Segment {
+            length,
+            ei,
+            mass_per_length: m,
+            shear_stiffness: f64::INFINITY,
+            rotary_inertia: 0.0,
+        };
+        let joint = Joint {
+            kr: kr_factor * 3000.0 * ei / l,
+            ks: 3000.0 * ei / l.powi(3),
+            cr: 0.0,
+            cs: 0.0,
+        };
+        let v = Vehicle::new(&[seg(4.0), seg(16.0)], &[joint], &[]).unwrap();
+        let ritz = VehicleRitz::new(&v, 8).unwrap();
+        let e = v
+            .elastic_model(&ritz, p0_bar * v.force_scale(), &[0.005; 8], 0.04 * l, l)
+            .unwrap();
+        let rigid = RigidPitch::default();
+        let fs = 1000.0;
+        let cfg = LoopConfig {
+            fs,
+            rigid,
+            actuator: Actuator::new(0.005, 0.349, 0.0873).unwrap(),
+            controller: Controller::pd_for_bandwidth(&rigid, 5.0, 0.7).unwrap(),
+            force_per_rad: 2.0e5,
+            rolloff: Some(Biquad::lowpass(50.0, core::f64::consts::FRAC_1_SQRT_2, fs).unwrap()),
+            notch: NotchMode::Off,
+            estimator_prefilter: None,
+            observer_hz: 2.0,
+            delay_samples: 1,
+            divergence_bound: 0.1,
+            rate_substeps: 16,
+        };
+        let af = Airframe::paper(&rigid, cfg.force_per_rad, Some(&e)).unwrap();
+        (cfg, af)
+    }
+
+    /// The shared rigid search against the whole margin computation of each configuration: the
+    /// same evaluations and bisections, so the same values to the bit.
+    #[test]
+    fn rigid_search_is_the_rigid_part_of_the_margins() {
+        for (p0_bar, kr) in [(0.0, 1.0), (60.0, 0.6), (102.0, 1.0), (110.0, 1.4)] {
+            let (off, af) = paper(p0_bar, kr);
+            let search = RigidMarginSearch::new(&off, &af, &DEFAULT_CRITERIA).unwrap();
+            let f1 = af.modes().unwrap()[0].0;
+            let fixed = LoopConfig {
+                notch: NotchMode::Fixed {
+                    f0: f1,
+                    bandwidth: 8.0,
+                },
+                ..off
+            };
+            let adaptive = LoopConfig {
+                notch: NotchMode::Adaptive(AdaptiveNotchConfig::new(off.fs, 1.3 * f1, 8.0)),
+                ..off
+            };
+            let other_gain = LoopConfig {
+                controller: Controller::new(0.8 * off.controller.kp, off.controller.kd, 0.0)
+                    .unwrap(),
+                ..fixed
+            };
+            for (cfg, nf) in [
+                (off, None),
+                (fixed, None),
+                (fixed, Some(0.9 * f1)),
+                (adaptive, Some(1.1 * f1)),
+                (other_gain, None),
+            ] {
+                let (r, z) = search.evaluate(&cfg, nf).unwrap();
+                let (m, z_ref) = margins_and_eigenvalues(&cfg, &af, nf, &DEFAULT_CRITERIA).unwrap();
+                assert_eq!(z, z_ref);
+                let pairs = [
+                    (r.gain_margin_db, m.gain_margin_db),
+                    (r.gain_margin_hz, m.gain_margin_hz),
+                    (r.lower_gain_margin_db, m.lower_gain_margin_db),
+                    (r.lower_gain_margin_hz, m.lower_gain_margin_hz),
+                    (r.phase_margin_deg, m.phase_margin_deg),
+                    (r.crossover_hz, m.crossover_hz),
+                    (r.delay_margin_s, m.delay_margin_s),
+                    (r.rigid_band_hz, m.rigid_band_hz),
+                ];
+                for (k, (a, b)) in pairs.iter().enumerate() {
+                    assert!(
+                        (a.is_nan() && b.is_nan()) || a == b,
+                        "P0 {p0_bar}, kr {kr}, {:?}: field {k}: {a} vs {b}",
+                        cfg.notch
+                    );
+                }
+                assert!(m.phase_margin_deg.is_finite(), "a crossover to compare");
+                assert_eq!(r.rigid_meets_criteria, m.rigid_meets_criteria);
+            }
+        }
+    }
 }

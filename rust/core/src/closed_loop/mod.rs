@@ -48,8 +48,8 @@ pub use elastic::ElasticModel;
 pub use linear::{analyse, LinearAnalysis};
 pub use margins::{
     elastic_modes, frequency_response, margins, margins_and_eigenvalues, margins_batch,
-    margins_batch_until, structural_modes, LoopMargins, MarginCriteria, ModeMargin,
-    DEFAULT_CRITERIA,
+    margins_batch_until, modes_of_poles, structural_modes, structural_poles, LoopMargins,
+    MarginCriteria, ModeMargin, RigidMarginSearch, RigidMargins, DEFAULT_CRITERIA,
 };
 pub use open_loop::{open_loop, open_loop_transfer, FrequencyResponse, LoopTransfer, OpenLoop};
 pub use plant::{Airframe, Layout};
