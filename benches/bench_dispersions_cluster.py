@@ -4,11 +4,15 @@ checkpoint, one worker killed mid-run (SIGKILL: Dask reruns its chunks on the ot
 the nanny restarts it), then the same call resumed from the checkpoint, and a slice of samples
 recomputed in this process: all three must agree bit for bit.
 
-    .venv/bin/python benches/bench_dispersions_cluster.py                  # 10^5 samples (target <= 5 min)
-    .venv/bin/python benches/bench_dispersions_cluster.py --samples 4000   # a short check
+    .venv/bin/python benches/bench_dispersions_cluster.py                   # 10^5 samples (target <= 5 min)
+    .venv/bin/python benches/bench_dispersions_cluster.py --samples 10000   # a shorter run
 
 Also prints the CPU time per sample and thrust of one chunk in this process, for each notch
-option alone and all three together (target <= 1 ms for all three).
+option alone and all three together (target <= 1 ms for all three), the bytes a chunk returns
+per sample, and for the campaign the chunks the runner cut (their number and sizes, read from
+the progress callback) and the wall time per sample. Up to ``--compare-all`` samples (default
+20 000) the whole campaign is compared with the same run in this process; above, three slices of
+1000 samples are recomputed here.
 """
 
 from __future__ import annotations
@@ -39,6 +43,7 @@ PARAMETERS = {
     "tau": st.uniform(0.8, 0.4),
 }
 FRACTIONS = (0.5, 0.93)
+NOTCHES = ("none", "fixed", "adaptive")
 
 
 def load() -> str:
@@ -53,6 +58,9 @@ def per_sample_cpu(loop, p0s, n: int = 200, repeats: int = 3) -> None:
     targets = {k: [list(t) for t in v[1]] for k, v in params.items()}
     factors = draw_factors(params, n, 0, "lhs")
     f_nom = np.array([loop.bending_frequency(p) for p in p0s])
+    out = compute_samples(spec, targets, names, factors, p0s, NOTCHES, f_nom, 2.0)
+    size = sum(v.nbytes for v in out.values())
+    print(f"one chunk's result: {size / n:.0f} bytes per sample at {len(p0s)} thrusts x 3 notches")
     for notches in (("none",), ("fixed",), ("adaptive",), ("none", "fixed", "adaptive")):
         cpu = []
         for _ in range(repeats):
@@ -65,13 +73,16 @@ def per_sample_cpu(loop, p0s, n: int = 200, repeats: int = 3) -> None:
         )
 
 
-def campaign(loop, p0s, n: int, out: Path) -> None:
+def campaign(loop, p0s, n: int, out: Path, workers: int, compare_all: int) -> None:
     import distributed
 
     ckpt = out / "campaign.flexlv"
     done = {"n": 0, "t": time.perf_counter()}
+    chunks: list[int] = []
 
     def progress(k, total):
+        if k > done["n"]:
+            chunks.append(k - done["n"])
         done["n"] = k
         now = time.perf_counter()
         if now - done["t"] > 15 or k == total:
@@ -80,7 +91,7 @@ def campaign(loop, p0s, n: int, out: Path) -> None:
 
     with (
         distributed.LocalCluster(
-            n_workers=2,
+            n_workers=workers,
             threads_per_worker=1,
             processes=True,
             host="127.0.0.1",
@@ -88,7 +99,7 @@ def campaign(loop, p0s, n: int, out: Path) -> None:
         ) as cluster,
         distributed.Client(cluster) as client,
     ):
-        client.wait_for_workers(2)
+        client.wait_for_workers(workers)
         pids = list(client.run(os.getpid).values())
         killed = {}
 
@@ -104,9 +115,15 @@ def campaign(loop, p0s, n: int, out: Path) -> None:
         ds = flexlv.dispersions(loop, PARAMETERS, n, p0s, executor=client, checkpoint=ckpt, progress=progress)
         wall, client_cpu = time.perf_counter() - t0, time.process_time() - c0
         print(
-            f"{load()} {n} samples x {len(p0s)} thrusts x 3 notches on 2 workers: {wall:6.1f} s wall "
-            f"(target <= 300 s), client CPU {client_cpu:5.1f} s; worker {pids[0]} killed at "
+            f"{load()} {n} samples x {len(p0s)} thrusts x 3 notches on {workers} workers: {wall:6.1f} s wall "
+            f"(target <= 300 s for 10^5 on 2), {1e3 * wall * workers / n:.2f} ms of worker wall time per "
+            f"sample; client CPU {client_cpu:5.1f} s; worker {pids[0]} killed at "
             f"{killed.get('at', 'never')} samples; checkpoint {ckpt.stat().st_size / 1e6:.1f} MB"
+        )
+        sizes = np.array(chunks)
+        print(
+            f"  {sizes.size} chunks seen finishing (merged when several came back at once): "
+            f"sizes min {sizes.min()}, median {int(np.median(sizes))}, max {sizes.max()}"
         )
         t0 = time.perf_counter()
         resumed = flexlv.dispersions(
@@ -119,14 +136,19 @@ def campaign(loop, p0s, n: int, out: Path) -> None:
     xr.testing.assert_identical(resumed, ds)
     # a slice recomputed here, in one chunk
     m = min(n, 1000)
+    t0 = time.perf_counter()
     here = (
         flexlv.dispersions(loop, PARAMETERS, n, p0s, progress=False, checkpoint=None, chunk_size=None)
-        if n <= 4000
+        if n <= compare_all
         else None
     )
     if here is not None:
+        here.attrs["resumed_samples"] = ds.attrs["resumed_samples"]
         xr.testing.assert_identical(here, ds)
-        print("  identical to the in-process run (whole campaign)")
+        print(
+            f"  identical to the in-process run of the whole campaign ({time.perf_counter() - t0:.1f} s wall "
+            f"in this process on {os.cpu_count()} cores)"
+        )
     else:
         spec = loop_spec(loop)
         params = check_parameters(PARAMETERS, loop.vehicle)
@@ -146,6 +168,8 @@ def campaign(loop, p0s, n: int, out: Path) -> None:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--samples", type=int, default=100_000)
+    ap.add_argument("--workers", type=int, default=2, help="single-thread worker processes")
+    ap.add_argument("--compare-all", type=int, default=20_000, help="compare the whole run up to this size")
     ap.add_argument("--skip-campaign", action="store_true")
     args = ap.parse_args()
     loop = flexlv.PitchLoop()
@@ -153,7 +177,7 @@ def main() -> None:
     per_sample_cpu(loop, p0s)
     if not args.skip_campaign:
         with tempfile.TemporaryDirectory() as d:
-            campaign(loop, p0s, args.samples, Path(d))
+            campaign(loop, p0s, args.samples, Path(d), args.workers, args.compare_all)
 
 
 if __name__ == "__main__":
