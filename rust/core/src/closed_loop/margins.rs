@@ -29,8 +29,6 @@
 // dense index loops over small matrices read as the equations they implement
 #![allow(clippy::needless_range_loop)]
 
-use std::borrow::Cow;
-
 use faer::Mat;
 use nalgebra::Complex;
 
@@ -244,11 +242,27 @@ fn biquad_at(bq: &Biquad, zi: Complex<f64>) -> Complex<f64> {
 /// whole loop where the structured form is not exact (see [`evaluator`]).
 enum Evaluator<'a> {
     Structured {
-        base: Cow<'a, LoopTransfer>,
+        base: Base<'a>,
         notch: Option<Biquad>,
         period: f64,
     },
     StateSpace(FrequencyResponse),
+}
+
+/// The structured transfer without notch, owned or shared by a [`RigidMarginSearch`].
+enum Base<'a> {
+    Owned(Box<LoopTransfer>),
+    Shared(&'a LoopTransfer),
+}
+
+impl Base<'_> {
+    #[inline]
+    fn at(&self, f: f64) -> Complex<f64> {
+        match self {
+            Base::Owned(t) => t.at(f),
+            Base::Shared(t) => t.at(f),
+        }
+    }
 }
 
 impl Evaluator<'_> {
@@ -538,7 +552,7 @@ fn evaluator(
     let notch = notch_biquad(cfg, notch_frequency)?;
     Ok(match base_transfer(cfg, airframe)? {
         Some(t) => Evaluator::Structured {
-            base: Cow::Owned(t),
+            base: Base::Owned(Box::new(t)),
             notch,
             period: 1.0 / cfg.fs,
         },
@@ -769,7 +783,7 @@ impl<'a> RigidMarginSearch<'a> {
                 let notch = notch_biquad(cfg, notch_frequency)?;
                 let period = 1.0 / cfg.fs;
                 let mut fr = Evaluator::Structured {
-                    base: Cow::Borrowed(base),
+                    base: Base::Shared(base),
                     notch,
                     period,
                 };
