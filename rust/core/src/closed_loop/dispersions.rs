@@ -1,8 +1,11 @@
 //! Monte Carlo dispersions of the pitch loop, a chunk of samples in one call (docs/theory.md §6):
 //! each sample's vehicle and loop built from its factors on the nominal ones, its Ritz model, the
-//! elastic model and the paper's airframe at every thrust, and per notch option the closed-loop
-//! eigenvalues, the margins and (adaptive notch) a run of the loop — no allocation of a recorded
-//! response, no call back into the caller per sample.
+//! elastic model, its poles (one eigen-solve: the bending frequency, the structural growth and
+//! the modes the margins assess) and the paper's airframe at every thrust, one rigid margin
+//! search per thrust shared by the notch options ([`RigidMarginSearch`]: the values of
+//! [`super::margins`]), and per notch option the closed-loop eigenvalues, the rigid margins and
+//! (adaptive notch) a run of the loop — no allocation of a recorded response, no call back into
+//! the caller per sample.
 //!
 //! ```text
 //! factors (k × d) ─► per sample: segments/joints/point masses, ζ, x_IMU, τ, k, kp, kd, ki, a, b
