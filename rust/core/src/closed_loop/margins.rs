@@ -502,18 +502,34 @@ fn rigid_margins_of(
 }
 
 /// The notch of `cfg` frozen at `notch_frequency` (see [`open_loop`]): `(f0, bandwidth)`.
+/// Only for a loop whose notch is one section shared by both channels ([`single_notch`]).
 fn notch_of(cfg: &LoopConfig, notch_frequency: Option<f64>) -> Option<(f64, f64)> {
     match cfg.notch {
-        NotchMode::Off => None,
+        NotchMode::Off | NotchMode::Cascade(_) => None,
         NotchMode::Fixed { f0, bandwidth } => Some((notch_frequency.unwrap_or(f0), bandwidth)),
         NotchMode::Adaptive(a) => Some((notch_frequency.unwrap_or(a.f0), a.bandwidth)),
     }
 }
 
+/// `true` when the loop's notch is at most one section filtering both channels alike, so that
+/// `L = L₀·N` with `L₀` the loop without it: no cascade, and with per-channel chains the notch
+/// on both channels or on neither.
+fn single_notch(cfg: &LoopConfig) -> bool {
+    let shared = match &cfg.channels {
+        None => true,
+        Some([a, q]) => a.notch == q.notch,
+    };
+    shared && !matches!(cfg.notch, NotchMode::Cascade(_))
+}
+
 /// The notch biquad of `cfg` frozen at `notch_frequency` (`None`: no notch), as the open loop
 /// builds it.
 fn notch_biquad(cfg: &LoopConfig, notch_frequency: Option<f64>) -> CoreResult<Option<Biquad>> {
-    match notch_of(cfg, notch_frequency) {
+    let on_channels = match &cfg.channels {
+        None => true,
+        Some([a, _]) => a.notch,
+    };
+    match notch_of(cfg, notch_frequency).filter(|_| on_channels) {
         None => Ok(None),
         Some((f0, bw)) => {
             let c = NotchCoefficients::new(f0, bw, cfg.fs)?;
@@ -549,6 +565,9 @@ fn evaluator(
     notch_frequency: Option<f64>,
     ol: &OpenLoop,
 ) -> CoreResult<Evaluator<'static>> {
+    if !single_notch(cfg) {
+        return Ok(Evaluator::StateSpace(ol.response()));
+    }
     let notch = notch_biquad(cfg, notch_frequency)?;
     Ok(match base_transfer(cfg, airframe)? {
         Some(t) => Evaluator::Structured {
@@ -779,7 +798,7 @@ impl<'a> RigidMarginSearch<'a> {
         let ol = open_loop(cfg, self.airframe, notch_frequency)?;
         let z = closed_loop_eigenvalues(&ol)?;
         let (gain_x, phase_x) = match &self.base {
-            Some((base, vals)) if without_notch(cfg) == self.off => {
+            Some((base, vals)) if single_notch(cfg) && without_notch(cfg) == self.off => {
                 let notch = notch_biquad(cfg, notch_frequency)?;
                 let period = 1.0 / cfg.fs;
                 let mut fr = Evaluator::Structured {
