@@ -14,6 +14,7 @@ use pyo3::exceptions::{PyKeyboardInterrupt, PyValueError};
 use pyo3::prelude::*;
 
 use super::closed_loop::{PyLoopConfig, PyMarginCriteria};
+use super::fields::py_record;
 use super::vehicle::PyVehicleStructure;
 use crate::CoreErrorPy;
 
@@ -45,24 +46,25 @@ impl PyStopFlag {
     }
 }
 
-/// The results of a chunk of samples (see `flexlv.dispersions`): arrays (sample, p0, notch),
-/// (sample, p0) or (sample,), and the distinct failure reasons the codes point at.
-#[pyclass(name = "DispersionBatch", module = "flexlv._core", frozen, get_all)]
-pub struct PyDispersionBatch {
-    stable: Py<PyArray3<bool>>,
-    growth_rate: Py<PyArray3<f64>>,
-    growth_frequency: Py<PyArray3<f64>>,
-    notch_frequency: Py<PyArray3<f64>>,
-    diverged: Py<PyArray3<bool>>,
-    gain_margin_db: Py<PyArray3<f64>>,
-    phase_margin_deg: Py<PyArray3<f64>>,
-    delay_margin_s: Py<PyArray3<f64>>,
-    bending_frequency: Py<PyArray2<f64>>,
-    structural_growth: Py<PyArray2<f64>>,
-    failed: Py<PyArray1<bool>>,
-    /// 0: no failure; c > 0: `reasons[c - 1]`
-    reason_code: Py<PyArray1<u32>>,
-    reasons: Vec<String>,
+py_record! {
+    /// The results of a chunk of samples (see `flexlv.dispersions`): arrays (sample, p0, notch),
+    /// (sample, p0) or (sample,), and the distinct failure reasons the codes point at.
+    pub struct PyDispersionBatch as "DispersionBatch" {
+        stable: Py<PyArray3<bool>>,
+        growth_rate: Py<PyArray3<f64>>,
+        growth_frequency: Py<PyArray3<f64>>,
+        notch_frequency: Py<PyArray3<f64>>,
+        diverged: Py<PyArray3<bool>>,
+        gain_margin_db: Py<PyArray3<f64>>,
+        phase_margin_deg: Py<PyArray3<f64>>,
+        delay_margin_s: Py<PyArray3<f64>>,
+        bending_frequency: Py<PyArray2<f64>>,
+        structural_growth: Py<PyArray2<f64>>,
+        failed: Py<PyArray1<bool>>,
+        /// 0: no failure; c > 0: `reasons[c - 1]`
+        reason_code: Py<PyArray1<u32>>,
+        reasons: Vec<String>,
+    }
 }
 
 fn target(list: &str, index: usize, field: &str) -> PyResult<Dispersed> {

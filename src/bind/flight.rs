@@ -3,7 +3,8 @@
 //! in the core), `flight_plant` returning `_core.FlightPlant` (A, B, C, D, named states and
 //! outputs) and `nulling_weights`. Parts arrive as typed objects (any object with the fields).
 use super::closed_loop::PyAirframe;
-use super::mat_to_array;
+use super::fields::py_getters;
+use super::na_matrix;
 use super::structure::PyRitzModel;
 use super::vehicle::PyVehicleStructure;
 use flexlv_core::flight::{
@@ -129,34 +130,35 @@ fn actuator(a: &ActuatorArg) -> PyResult<Actuator> {
     Ok(act)
 }
 
-/// Validates an engine's fields (raises ValueError naming the field).
-#[pyfunction]
-fn check_engine(engine_: EngineArg) -> PyResult<()> {
-    engine(&engine_).map(|_| ())
+/// The `check_*` functions: each validates one part's fields (a ValueError names the field;
+/// the ranges are the core's), by the conversion the plant uses.
+macro_rules! part_checks {
+    ($($(#[$doc:meta])* $name:ident($arg:ident: $ty:ty) => $convert:expr;)*) => {
+        $(
+            $(#[$doc])*
+            #[pyfunction]
+            fn $name($arg: $ty) -> PyResult<()> {
+                $convert.map(|_| ())
+            }
+        )*
+        fn register_checks(m: &Bound<'_, PyModule>) -> PyResult<()> {
+            $(m.add_function(wrap_pyfunction!($name, m)?)?;)*
+            Ok(())
+        }
+    };
 }
 
-/// Validates a slosh mode's fields.
-#[pyfunction]
-fn check_slosh(slosh_: SloshArg) -> PyResult<()> {
-    slosh(&slosh_, None).map(|_| ())
-}
-
-/// Validates an aerodynamics' fields.
-#[pyfunction]
-fn check_aero(aero_: AeroArg) -> PyResult<()> {
-    aero(&aero_).map(|_| ())
-}
-
-/// Validates a sensor's fields.
-#[pyfunction]
-fn check_sensor(sensor_: SensorArg) -> PyResult<()> {
-    sensor(&sensor_, None).map(|_| ())
-}
-
-/// Validates an actuator's fields.
-#[pyfunction]
-fn check_actuator(actuator_: ActuatorArg) -> PyResult<()> {
-    actuator(&actuator_).map(|_| ())
+part_checks! {
+    /// Validates an engine's fields (raises ValueError naming the field).
+    check_engine(engine_: EngineArg) => engine(&engine_);
+    /// Validates a slosh mode's fields.
+    check_slosh(slosh_: SloshArg) => slosh(&slosh_, None);
+    /// Validates an aerodynamics' fields.
+    check_aero(aero_: AeroArg) => aero(&aero_);
+    /// Validates a sensor's fields.
+    check_sensor(sensor_: SensorArg) => sensor(&sensor_, None);
+    /// Validates an actuator's fields.
+    check_actuator(actuator_: ActuatorArg) => actuator(&actuator_);
 }
 
 /// The continuous flight plant (docs/theory.md Eq. 9.18–9.19).
@@ -165,80 +167,35 @@ pub struct PyFlightPlant {
     inner: FlightPlant,
 }
 
-#[pymethods]
-impl PyFlightPlant {
-    /// A, n×n.
-    #[getter]
-    fn a<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        let a = &self.inner.a;
-        let m = flexlv_core::faer::Mat::<f64>::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)]);
-        mat_to_array(&m).into_pyarray(py)
-    }
-    /// B, n (one input).
-    #[getter]
-    fn b<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        self.inner.b.clone().into_pyarray(py)
-    }
-    /// C, one row per output.
-    #[getter]
-    fn c<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        let c = &self.inner.c;
-        let m = flexlv_core::faer::Mat::<f64>::from_fn(c.nrows(), c.ncols(), |i, j| c[(i, j)]);
-        mat_to_array(&m).into_pyarray(py)
-    }
-    /// D, one per output.
-    #[getter]
-    fn d<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        self.inner.d.clone().into_pyarray(py)
-    }
-    /// State names.
-    #[getter]
-    fn states(&self) -> Vec<String> {
-        self.inner.states.clone()
-    }
-    /// Output names ("attitude", "rate").
-    #[getter]
-    fn outputs(&self) -> Vec<String> {
-        self.inner.outputs.iter().map(|s| s.to_string()).collect()
-    }
-    /// The input's name.
-    #[getter]
-    fn input(&self) -> &'static str {
-        flexlv_core::flight::plant::INPUT_NAME
-    }
-    /// a = (T − D)/m, m/s².
-    #[getter]
-    fn axial_acceleration(&self) -> f64 {
-        self.inner.axial_acceleration
-    }
-    /// m_v + Σ m_k, kg.
-    #[getter]
-    fn total_mass(&self) -> f64 {
-        self.inner.total_mass
-    }
-    /// The structure's centre of mass, m from the nose.
-    #[getter]
-    fn x_cg(&self) -> f64 {
-        self.inner.rigid.x_cg
-    }
-    /// The structure's pitch inertia about its centre of mass, kg m².
-    #[getter]
-    fn inertia(&self) -> f64 {
-        self.inner.rigid.inertia
-    }
-    /// The structure's mass, kg.
-    #[getter]
-    fn structure_mass(&self) -> f64 {
-        self.inner.rigid.mass
-    }
-    /// Number of actuator, elastic and slosh states / coordinates.
-    #[getter]
-    fn counts(&self) -> (usize, usize, usize) {
-        (
-            self.inner.n_actuator,
-            self.inner.n_modes,
-            self.inner.n_slosh,
-        )
+py_getters! {
+    PyFlightPlant as "FlightPlant" (self, py) {
+        /// A, n×n.
+        a: Bound<'py, PyArray2<f64>> = na_matrix(py, &self.inner.a);
+        /// B, n (one input).
+        b: Bound<'py, PyArray1<f64>> = self.inner.b.clone().into_pyarray(py);
+        /// C, one row per output.
+        c: Bound<'py, PyArray2<f64>> = na_matrix(py, &self.inner.c);
+        /// D, one per output.
+        d: Bound<'py, PyArray1<f64>> = self.inner.d.clone().into_pyarray(py);
+        /// State names.
+        states: Vec<String> = self.inner.states.clone();
+        /// Output names ("attitude", "rate").
+        outputs: Vec<String> = self.inner.outputs.iter().map(|s| s.to_string()).collect();
+        /// The input's name.
+        input: &'static str = flexlv_core::flight::plant::INPUT_NAME;
+        /// a = (T − D)/m, m/s².
+        axial_acceleration: f64 = self.inner.axial_acceleration;
+        /// m_v + Σ m_k, kg.
+        total_mass: f64 = self.inner.total_mass;
+        /// The structure's centre of mass, m from the nose.
+        x_cg: f64 = self.inner.rigid.x_cg;
+        /// The structure's pitch inertia about its centre of mass, kg m².
+        inertia: f64 = self.inner.rigid.inertia;
+        /// The structure's mass, kg.
+        structure_mass: f64 = self.inner.rigid.mass;
+        /// Number of actuator, elastic and slosh states / coordinates.
+        counts: (usize, usize, usize) =
+            (self.inner.n_actuator, self.inner.n_modes, self.inner.n_slosh);
     }
 }
 
@@ -401,10 +358,5 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(flight_airframe, m)?)?;
     m.add_function(wrap_pyfunction!(flight_rigid_pitch, m)?)?;
     m.add_function(wrap_pyfunction!(nulling_weights, m)?)?;
-    m.add_function(wrap_pyfunction!(check_engine, m)?)?;
-    m.add_function(wrap_pyfunction!(check_slosh, m)?)?;
-    m.add_function(wrap_pyfunction!(check_aero, m)?)?;
-    m.add_function(wrap_pyfunction!(check_sensor, m)?)?;
-    m.add_function(wrap_pyfunction!(check_actuator, m)?)?;
-    Ok(())
+    register_checks(m)
 }

@@ -2,6 +2,7 @@
 //!
 //! `integrate_modal` runs a whole uniform grid with the GIL released; `ModalStepper` exposes the
 //! one-step-at-a-time API (force changed between steps).
+use super::fields::{py_getters, py_record};
 use crate::{CoreErrorPy, PyCoreResult};
 use flexlv_core::integrate::{ModalSystem, Newmark, NewmarkParams, Outcome, Rk4, Stepper};
 use flexlv_core::CoreError;
@@ -26,6 +27,12 @@ impl AnyStepper {
         match self {
             AnyStepper::Newmark(s) => s,
             AnyStepper::Rk4(s) => s,
+        }
+    }
+    fn method(&self) -> &'static str {
+        match self {
+            AnyStepper::Newmark(_) => "newmark",
+            AnyStepper::Rk4(_) => "rk4",
         }
     }
 }
@@ -178,18 +185,19 @@ fn integrate_modal<'py>(
     })
 }
 
-/// The result of `integrate_modal`: rows 0..=steps of `q` (and `qdot`) are filled; `diverged_at`
-/// is the (non-dimensional) time the state left the divergence bound, or None.
-#[pyclass(name = "ModalTrajectory", module = "flexlv._core", frozen, get_all)]
-pub struct PyModalTrajectory {
-    /// modal coordinates, (m + 1, n)
-    q: Py<PyArray2<f64>>,
-    /// their rates, (m + 1, n), or None without velocity
-    qdot: Option<Py<PyArray2<f64>>>,
-    /// the number of steps taken
-    steps: usize,
-    /// when the run left the divergence bound, or None
-    diverged_at: Option<f64>,
+py_record! {
+    /// The result of `integrate_modal`: rows 0..=steps of `q` (and `qdot`) are filled;
+    /// `diverged_at` is the (non-dimensional) time the state left the divergence bound, or None.
+    pub struct PyModalTrajectory as "ModalTrajectory" {
+        /// modal coordinates, (m + 1, n)
+        q: Py<PyArray2<f64>>,
+        /// their rates, (m + 1, n), or None without velocity
+        qdot: Option<Py<PyArray2<f64>>>,
+        /// the number of steps taken
+        steps: usize,
+        /// when the run left the divergence bound, or None
+        diverged_at: Option<f64>,
+    }
 }
 
 /// One integrator of q̈ + Cq̇ + Kq = b·F(t), advanced one step at a time.
@@ -198,8 +206,16 @@ pub struct PyModalStepper {
     inner: AnyStepper,
 }
 
-#[pymethods]
-impl PyModalStepper {
+py_getters! {
+    PyModalStepper as "ModalStepper" (self, py) {
+        q: Bound<'py, PyArray1<f64>> = PyArray1::from_slice(py, self.inner.get_ref().q());
+        qdot: Bound<'py, PyArray1<f64>> = PyArray1::from_slice(py, self.inner.get_ref().qdot());
+        time: f64 = self.inner.get_ref().time();
+        dt: f64 = self.inner.get_ref().dt();
+        steps: u64 = self.inner.get_ref().steps();
+        n: usize = self.inner.get_ref().dim();
+        method: &'static str = self.inner.method();
+    }
     #[new]
     #[pyo3(signature = (method, k, b, dt, c=None, c_diag=None, divergence_bound=1e100))]
     fn new(
@@ -231,42 +247,11 @@ impl PyModalStepper {
         }
         Ok(())
     }
-    #[getter]
-    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_slice(py, self.inner.get_ref().q())
-    }
-    #[getter]
-    fn qdot<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_slice(py, self.inner.get_ref().qdot())
-    }
-    #[getter]
-    fn time(&self) -> f64 {
-        self.inner.get_ref().time()
-    }
-    #[getter]
-    fn dt(&self) -> f64 {
-        self.inner.get_ref().dt()
-    }
-    #[getter]
-    fn steps(&self) -> u64 {
-        self.inner.get_ref().steps()
-    }
-    #[getter]
-    fn n(&self) -> usize {
-        self.inner.get_ref().dim()
-    }
-    #[getter]
-    fn method(&self) -> &'static str {
-        match self.inner {
-            AnyStepper::Newmark(_) => "newmark",
-            AnyStepper::Rk4(_) => "rk4",
-        }
-    }
     fn __repr__(&self) -> String {
         let s = self.inner.get_ref();
         format!(
             "ModalStepper(method={:?}, n={}, dt={:e}, t={}, steps={})",
-            self.method(),
+            self.inner.method(),
             s.dim(),
             s.dt(),
             s.time(),

@@ -1,6 +1,7 @@
 //! One file per physics stage; each exposes `register(m)`.
 pub mod closed_loop;
 pub mod dispersions;
+pub(crate) mod fields;
 pub mod flight;
 pub mod integrate;
 pub mod notch;
@@ -9,11 +10,27 @@ pub mod structure;
 pub mod vehicle;
 
 use numpy::ndarray::Array2;
-use numpy::Complex64;
+use numpy::{Complex64, IntoPyArray, PyArray2};
 
 /// A faer matrix as an ndarray (copied), for returning to numpy.
 pub(crate) fn mat_to_array(m: &flexlv_core::faer::Mat<f64>) -> Array2<f64> {
     Array2::from_shape_fn((m.nrows(), m.ncols()), |(i, j)| m[(i, j)])
+}
+
+/// A faer matrix as a numpy array.
+pub(crate) fn faer_matrix<'py>(
+    py: Python<'py>,
+    m: &flexlv_core::faer::Mat<f64>,
+) -> Bound<'py, PyArray2<f64>> {
+    mat_to_array(m).into_pyarray(py)
+}
+
+/// A nalgebra matrix as a numpy array.
+pub(crate) fn na_matrix<'py>(
+    py: Python<'py>,
+    m: &flexlv_core::nalgebra::DMatrix<f64>,
+) -> Bound<'py, PyArray2<f64>> {
+    Array2::from_shape_fn((m.nrows(), m.ncols()), |(i, j)| m[(i, j)]).into_pyarray(py)
 }
 
 /// faer's complex numbers as numpy's.

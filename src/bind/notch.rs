@@ -7,6 +7,7 @@
 //! re-acquired), so a call waiting for it cannot deadlock with one that released the GIL.
 use std::sync::{Mutex, MutexGuard};
 
+use super::fields::py_getters;
 use crate::PyCoreResult;
 use flexlv_core::notch::{
     AdaptiveNotch, AdaptiveNotchCascade, AdaptiveNotchConfig, NotchCascadeConfig,
@@ -60,8 +61,67 @@ fn with_state<T: Send, R: Send>(
 /// (b, a) of the lattice notch, equal to scipy.signal.iirnotch(f0, f0/bandwidth, fs).
 #[pyfunction]
 fn notch_coefficients(f0: f64, bandwidth: f64, fs: f64) -> PyCoreResult<([f64; 3], [f64; 3])> {
-    let c = NotchCoefficients::new(f0, bandwidth, fs)?;
-    Ok((c.b(), c.a()))
+    Ok(ba(&NotchCoefficients::new(f0, bandwidth, fs)?))
+}
+
+/// The block calls of the adaptive notch and of the cascade.
+trait BlockFilter: Send {
+    /// notches in the filter (α values recorded per sample)
+    fn sections(&self) -> usize;
+    fn block(&mut self, x: &[f64], y: &mut [f64]) -> CoreResult<()>;
+    fn block_recording(&mut self, x: &[f64], y: &mut [f64], alpha: &mut [f64]) -> CoreResult<()>;
+}
+
+impl BlockFilter for AdaptiveNotch {
+    fn sections(&self) -> usize {
+        1
+    }
+    fn block(&mut self, x: &[f64], y: &mut [f64]) -> CoreResult<()> {
+        self.process_block(x, y)
+    }
+    fn block_recording(&mut self, x: &[f64], y: &mut [f64], alpha: &mut [f64]) -> CoreResult<()> {
+        self.process_block_recording(x, y, alpha)
+    }
+}
+
+impl BlockFilter for Cascade {
+    fn sections(&self) -> usize {
+        self.len()
+    }
+    fn block(&mut self, x: &[f64], y: &mut [f64]) -> CoreResult<()> {
+        self.process_block(x, y)
+    }
+    fn block_recording(&mut self, x: &[f64], y: &mut [f64], alpha: &mut [f64]) -> CoreResult<()> {
+        self.process_block_recording(x, y, alpha)
+    }
+}
+
+/// The filtered block `xs` and, with `record`, the α of every section after each sample
+/// (sample-major), with the number of sections.
+type Filtered = (Vec<f64>, Option<Vec<f64>>, usize);
+fn filter_block<F: BlockFilter>(
+    py: Python<'_>,
+    state: &Mutex<F>,
+    xs: &[f64],
+    record: bool,
+) -> CoreResult<Filtered> {
+    with_state(py, state, xs.len(), |f| {
+        let mut y = vec![0.0; xs.len()];
+        let n = f.sections();
+        if record {
+            let mut a = vec![0.0; xs.len() * n];
+            f.block_recording(xs, &mut y, &mut a)?;
+            Ok((y, Some(a), n))
+        } else {
+            f.block(xs, &mut y)?;
+            Ok((y, None, n))
+        }
+    })
+}
+
+/// (b, a) of a notch.
+fn ba(c: &NotchCoefficients) -> ([f64; 3], [f64; 3]) {
+    (c.b(), c.a())
 }
 
 /// Fixed lattice notch with its state (the delay line carries over between blocks).
@@ -71,30 +131,19 @@ pub struct PyNotchFilter {
     state: Mutex<NotchState>,
 }
 
-#[pymethods]
-impl PyNotchFilter {
+py_getters! {
+    PyNotchFilter as "NotchFilter" (self, py) {
+        alpha: f64 = self.coeffs.alpha();
+        beta: f64 = self.coeffs.beta();
+        b: [f64; 3] = self.coeffs.b();
+        a: [f64; 3] = self.coeffs.a();
+    }
     #[new]
     fn new(f0: f64, bandwidth: f64, fs: f64) -> PyCoreResult<Self> {
         Ok(Self {
             coeffs: NotchCoefficients::new(f0, bandwidth, fs)?,
             state: Mutex::new(NotchState::default()),
         })
-    }
-    #[getter]
-    fn alpha(&self) -> f64 {
-        self.coeffs.alpha()
-    }
-    #[getter]
-    fn beta(&self) -> f64 {
-        self.coeffs.beta()
-    }
-    #[getter]
-    fn b(&self) -> [f64; 3] {
-        self.coeffs.b()
-    }
-    #[getter]
-    fn a(&self) -> [f64; 3] {
-        self.coeffs.a()
     }
     /// Filter a block; non-finite samples pass through unchanged and leave the state untouched.
     fn process<'py>(
@@ -127,8 +176,20 @@ impl PyAdaptiveNotch {
     }
 }
 
-#[pymethods]
-impl PyAdaptiveNotch {
+py_getters! {
+    PyAdaptiveNotch as "AdaptiveNotchCore" (self, py) {
+        frequency: f64 = self.get(py, |n| n.frequency());
+        alpha: f64 = self.get(py, |n| n.coefficients().alpha());
+        beta: f64 = self.get(py, |n| n.coefficients().beta());
+        /// (b, a) of the current notch.
+        coefficients: ([f64; 3], [f64; 3]) = self.get(py, |n| ba(&n.coefficients()));
+        covariance: f64 = self.get(py, |n| n.covariance());
+        level: f64 = self.get(py, |n| n.level());
+        holding: bool = self.get(py, |n| n.holding());
+        rejected: u64 = self.get(py, |n| n.rejected());
+        outliers: u64 = self.get(py, |n| n.outliers());
+        restarts: u64 = self.get(py, |n| n.restarts());
+    }
     #[new]
     #[pyo3(signature = (fs, f0, bandwidth, forgetting, p0, p_max, f_min, f_max, hold_level, gate))]
     #[allow(clippy::too_many_arguments)]
@@ -169,17 +230,7 @@ impl PyAdaptiveNotch {
         record: bool,
     ) -> PyCoreResult<(Block<'py>, Option<Block<'py>>)> {
         let xs = contiguous(&x)?;
-        let (y, alpha) = with_state(py, &self.inner, xs.len(), |inner| -> CoreResult<_> {
-            let mut y = vec![0.0; xs.len()];
-            if record {
-                let mut a = vec![0.0; xs.len()];
-                inner.process_block_recording(xs, &mut y, &mut a)?;
-                Ok((y, Some(a)))
-            } else {
-                inner.process_block(xs, &mut y)?;
-                Ok((y, None))
-            }
-        })?;
+        let (y, alpha, _) = filter_block(py, &self.inner, xs, record)?;
         Ok((
             PyArray1::from_vec(py, y),
             alpha.map(|a| PyArray1::from_vec(py, a)),
@@ -189,50 +240,6 @@ impl PyAdaptiveNotch {
     /// One sample (the real-time call).
     fn update(&self, py: Python<'_>, x: f64) -> f64 {
         self.get(py, |n| n.update(x))
-    }
-    #[getter]
-    fn frequency(&self, py: Python<'_>) -> f64 {
-        self.get(py, |n| n.frequency())
-    }
-    #[getter]
-    fn alpha(&self, py: Python<'_>) -> f64 {
-        self.get(py, |n| n.coefficients().alpha())
-    }
-    #[getter]
-    fn beta(&self, py: Python<'_>) -> f64 {
-        self.get(py, |n| n.coefficients().beta())
-    }
-    /// (b, a) of the current notch.
-    #[getter]
-    fn coefficients(&self, py: Python<'_>) -> ([f64; 3], [f64; 3]) {
-        self.get(py, |n| {
-            let c = n.coefficients();
-            (c.b(), c.a())
-        })
-    }
-    #[getter]
-    fn covariance(&self, py: Python<'_>) -> f64 {
-        self.get(py, |n| n.covariance())
-    }
-    #[getter]
-    fn level(&self, py: Python<'_>) -> f64 {
-        self.get(py, |n| n.level())
-    }
-    #[getter]
-    fn holding(&self, py: Python<'_>) -> bool {
-        self.get(py, |n| n.holding())
-    }
-    #[getter]
-    fn rejected(&self, py: Python<'_>) -> u64 {
-        self.get(py, |n| n.rejected())
-    }
-    #[getter]
-    fn outliers(&self, py: Python<'_>) -> u64 {
-        self.get(py, |n| n.outliers())
-    }
-    #[getter]
-    fn restarts(&self, py: Python<'_>) -> u64 {
-        self.get(py, |n| n.restarts())
     }
     fn reset(&self, py: Python<'_>) {
         self.get(py, |n| n.reset());
@@ -269,8 +276,28 @@ fn per_section(name: &'static str, v: &[f64], n: usize) -> CoreResult<Vec<f64>> 
     }
 }
 
-#[pymethods]
-impl PyAdaptiveNotchCascade {
+py_getters! {
+    PyAdaptiveNotchCascade as "AdaptiveNotchCascadeCore" (self, py) {
+        sections: usize = self.get(py, |c| c.len());
+        min_separation: f64 = self.get(py, |c| c.config().min_separation());
+        /// (f_min, f_max) of every section.
+        band: Vec<(f64, f64)> = self.get(py, |c| {
+            c.config().sections().iter().map(|s| (s.f_min, s.f_max)).collect()
+        });
+        frequency: Vec<f64> = self.each(py, |s| s.frequency());
+        alpha: Vec<f64> = self.each(py, |s| s.coefficients().alpha());
+        /// The estimates before the separation rule (Eq. 6.4.3).
+        estimate: Vec<f64> = self.get(py, |c| c.estimates().to_vec());
+        beta: Vec<f64> = self.each(py, |s| s.coefficients().beta());
+        /// (b, a) of every section's current notch.
+        coefficients: Vec<([f64; 3], [f64; 3])> = self.each(py, |s| ba(&s.coefficients()));
+        covariance: Vec<f64> = self.each(py, |s| s.covariance());
+        level: Vec<f64> = self.each(py, |s| s.level());
+        holding: Vec<bool> = self.each(py, |s| s.holding());
+        rejected: Vec<u64> = self.each(py, |s| s.rejected());
+        outliers: Vec<u64> = self.each(py, |s| s.outliers());
+        restarts: Vec<u64> = self.each(py, |s| s.restarts());
+    }
     /// Sections at the centres `f0`; every other per-section setting is one value for all or
     /// one per section; `f_min`/`f_max` None: the core's default band (an octave around the
     /// centres, Eq. 6.4.7); `min_separation` None: the largest width.
@@ -333,18 +360,7 @@ impl PyAdaptiveNotchCascade {
         record: bool,
     ) -> PyCoreResult<(Block<'py>, Option<Bound<'py, PyArray2<f64>>>)> {
         let xs = contiguous(&x)?;
-        let (y, alpha, n) = with_state(py, &self.inner, xs.len(), |c| -> CoreResult<_> {
-            let mut y = vec![0.0; xs.len()];
-            let n = c.len();
-            if record {
-                let mut a = vec![0.0; xs.len() * n];
-                c.process_block_recording(xs, &mut y, &mut a)?;
-                Ok((y, Some(a), n))
-            } else {
-                c.process_block(xs, &mut y)?;
-                Ok((y, None, n))
-            }
-        })?;
+        let (y, alpha, n) = filter_block(py, &self.inner, xs, record)?;
         let alpha =
             match alpha {
                 Some(a) => Some(PyArray1::from_vec(py, a).reshape([xs.len(), n]).map_err(
@@ -361,74 +377,6 @@ impl PyAdaptiveNotchCascade {
     /// One sample through every section (the real-time call).
     fn update(&self, py: Python<'_>, x: f64) -> f64 {
         self.get(py, |c| c.update(x))
-    }
-    #[getter]
-    fn sections(&self, py: Python<'_>) -> usize {
-        self.get(py, |c| c.len())
-    }
-    #[getter]
-    fn min_separation(&self, py: Python<'_>) -> f64 {
-        self.get(py, |c| c.config().min_separation())
-    }
-    /// (f_min, f_max) of every section.
-    #[getter]
-    fn band(&self, py: Python<'_>) -> Vec<(f64, f64)> {
-        self.get(py, |c| {
-            c.config()
-                .sections()
-                .iter()
-                .map(|s| (s.f_min, s.f_max))
-                .collect()
-        })
-    }
-    #[getter]
-    fn frequency(&self, py: Python<'_>) -> Vec<f64> {
-        self.each(py, |s| s.frequency())
-    }
-    #[getter]
-    fn alpha(&self, py: Python<'_>) -> Vec<f64> {
-        self.each(py, |s| s.coefficients().alpha())
-    }
-    /// The estimates before the separation rule (Eq. 6.4.3).
-    #[getter]
-    fn estimate(&self, py: Python<'_>) -> Vec<f64> {
-        self.get(py, |c| c.estimates().to_vec())
-    }
-    #[getter]
-    fn beta(&self, py: Python<'_>) -> Vec<f64> {
-        self.each(py, |s| s.coefficients().beta())
-    }
-    /// (b, a) of every section's current notch.
-    #[getter]
-    fn coefficients(&self, py: Python<'_>) -> Vec<([f64; 3], [f64; 3])> {
-        self.each(py, |s| {
-            let c = s.coefficients();
-            (c.b(), c.a())
-        })
-    }
-    #[getter]
-    fn covariance(&self, py: Python<'_>) -> Vec<f64> {
-        self.each(py, |s| s.covariance())
-    }
-    #[getter]
-    fn level(&self, py: Python<'_>) -> Vec<f64> {
-        self.each(py, |s| s.level())
-    }
-    #[getter]
-    fn holding(&self, py: Python<'_>) -> Vec<bool> {
-        self.each(py, |s| s.holding())
-    }
-    #[getter]
-    fn rejected(&self, py: Python<'_>) -> Vec<u64> {
-        self.each(py, |s| s.rejected())
-    }
-    #[getter]
-    fn outliers(&self, py: Python<'_>) -> Vec<u64> {
-        self.each(py, |s| s.outliers())
-    }
-    #[getter]
-    fn restarts(&self, py: Python<'_>) -> Vec<u64> {
-        self.each(py, |s| s.restarts())
     }
     fn reset(&self, py: Python<'_>) {
         self.get(py, |c| c.reset());

@@ -3,7 +3,9 @@
 //! the (gain, sensor) map, the Floquet multipliers of a pulsating thrust and the time response.
 //! Everything non-dimensional (L = EI_ref = m_ref = 1) except the critical thrusts, which come
 //! back as `_core.CriticalThrust` in SI like the vehicle's.
-use super::to_c;
+use super::fields::py_getters;
+use super::structure::options;
+use super::{na_matrix, to_c};
 use crate::bind::structure::PyCriticalThrust;
 use crate::PyCoreResult;
 use flexlv_core::faer::Mat;
@@ -14,11 +16,9 @@ use flexlv_core::pulsating::floquet::{
 use flexlv_core::pulsating::{
     FloquetOptions, GivenMatrices, PulsatingMethod, PulsatingSystem, ResponseSpec,
 };
-use flexlv_core::stability::{
-    critical_force, Critical, CriticalOptions, RitzMatrices, CODE_FAILED,
-};
+use flexlv_core::stability::{critical_force, Critical, RitzMatrices, CODE_FAILED};
 use flexlv_core::vehicle::CriticalThrust;
-use flexlv_core::CoreError;
+use flexlv_core::{CoreError, CoreResult};
 use numpy::ndarray::{Array1, Array2};
 use numpy::{Complex64, IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
@@ -27,11 +27,22 @@ fn flat(a: &PyReadonlyArray2<'_, f64>) -> Vec<f64> {
     a.as_array().iter().copied().collect()
 }
 
-fn na_to_array(m: &flexlv_core::nalgebra::DMatrix<f64>) -> Array2<f64> {
-    Array2::from_shape_fn((m.nrows(), m.ncols()), |(i, j)| m[(i, j)])
+/// The control law as arrays: gain, tail deflections φ(1), sensor slopes φ′(x_s).
+/// `fill(k, value)` for every result `k` that is a value; the reasons of all, "" for a value.
+fn each_result<T>(results: Vec<CoreResult<T>>, mut fill: impl FnMut(usize, T)) -> Vec<String> {
+    let mut reasons = Vec::with_capacity(results.len());
+    for (k, r) in results.into_iter().enumerate() {
+        match r {
+            Ok(v) => {
+                fill(k, v);
+                reasons.push(String::new());
+            }
+            Err(e) => reasons.push(e.to_string()),
+        }
+    }
+    reasons
 }
 
-/// The control law as arrays: gain, tail deflections φ(1), sensor slopes φ′(x_s).
 type ControlArg = (f64, Vec<f64>, Vec<f64>);
 
 /// A Ritz model given by its matrices (M, K0, G, F, the thrust-free frequencies, one damping
@@ -53,28 +64,22 @@ impl PyThrustModel {
     }
 }
 
-fn options(
-    n_monitor: usize,
-    damping: Option<Vec<f64>>,
-    p0_max: f64,
-    rel_tol: f64,
-) -> CriticalOptions {
-    CriticalOptions {
-        n_monitor,
-        damping,
-        p0_max,
-        rel_tol,
-    }
-}
-
 /// A core result in SI (as `Vehicle::critical_thrust` converts it).
 fn si(c: Critical, force_scale: f64, w1: f64) -> CriticalThrust {
     let damped = c.damped;
     CriticalThrust::scaled(&c, force_scale, w1, damped)
 }
 
-#[pymethods]
-impl PyThrustModel {
+py_getters! {
+    PyThrustModel as "ThrustModel" (self, py) {
+        n: usize = self.given.n();
+        /// The follower matrix in use, F − gain·F_s.
+        follower: PyCoreResult<Bound<'py, PyArray2<f64>>> = {
+            let c = self.controlled()?;
+            let f: &Mat<f64> = c.follower_matrix();
+            Ok(super::faer_matrix(py, f))
+        };
+    }
     #[new]
     #[pyo3(signature = (mass, k0, g, f, omega, damping_matrix=None, discrete_damping=false, control=None))]
     #[allow(clippy::too_many_arguments)]
@@ -113,17 +118,6 @@ impl PyThrustModel {
             control,
             system,
         })
-    }
-    #[getter]
-    fn n(&self) -> usize {
-        self.given.n()
-    }
-    /// The follower matrix in use, F − gain·F_s.
-    #[getter]
-    fn follower<'py>(&self, py: Python<'py>) -> PyCoreResult<Bound<'py, PyArray2<f64>>> {
-        let c = self.controlled()?;
-        let f: &Mat<f64> = c.follower_matrix();
-        Ok(Array2::from_shape_fn((f.nrows(), f.ncols()), |(i, j)| f[(i, j)]).into_pyarray(py))
     }
     /// The critical thrust (SI: `force_scale` N per unit P0_bar, `omega1` rad/s per unit of
     /// the non-dimensional frequency ratio), damped with the given damping matrix when
@@ -187,22 +181,15 @@ impl PyThrustModel {
         let mut ma = Array2::from_elem(shape, 0i64);
         let mut mb = Array2::from_elem(shape, 0i64);
         let mut freq = Array2::from_elem(shape, f64::NAN);
-        let mut errors = Vec::with_capacity(out.len());
-        for (k, r) in out.into_iter().enumerate() {
+        let errors = each_result(out, |k, c| {
             let ix = (k / shape.1, k % shape.1);
-            match r {
-                Ok(c) => {
-                    let c = si(c, force_scale, omega1);
-                    thrust[ix] = c.thrust;
-                    code[ix] = c.kind.code();
-                    ma[ix] = c.modes.0 as i64;
-                    mb[ix] = c.modes.1 as i64;
-                    freq[ix] = c.frequency_rad_s;
-                    errors.push(String::new());
-                }
-                Err(e) => errors.push(e.to_string()),
-            }
-        }
+            let c = si(c, force_scale, omega1);
+            thrust[ix] = c.thrust;
+            code[ix] = c.kind.code();
+            ma[ix] = c.modes.0 as i64;
+            mb[ix] = c.modes.1 as i64;
+            freq[ix] = c.frequency_rad_s;
+        });
         let out = (
             thrust.into_pyarray(py),
             code.into_pyarray(py),
@@ -228,9 +215,9 @@ impl PyThrustModel {
         let k = self.system.stiffness(thrust);
         let d = self.system.stiffness(0.0) - self.system.stiffness(1.0);
         Ok((
-            na_to_array(&k).into_pyarray(py),
-            na_to_array(&d).into_pyarray(py),
-            na_to_array(&self.system.damping()).into_pyarray(py),
+            na_matrix(py, &k),
+            na_matrix(py, &d),
+            na_matrix(py, &self.system.damping()),
         ))
     }
     /// Eigenvalues s of the static first-order system at `thrust` (Eq. P4).
@@ -302,21 +289,14 @@ impl PyThrustModel {
         let mut ln_rho = Array1::from_elem(k, f64::NAN);
         let mut steps = Array1::from_elem(k, 0i64);
         let mut error = Array1::from_elem(k, f64::NAN);
-        let mut reasons = Vec::with_capacity(k);
-        for (i, r) in out.into_iter().enumerate() {
-            match r {
-                Ok(fl) => {
-                    for (j, z) in fl.multipliers.iter().enumerate() {
-                        mult[(i, j)] = Complex64::new(z.re, z.im);
-                    }
-                    ln_rho[i] = fl.ln_rho;
-                    steps[i] = fl.steps as i64;
-                    error[i] = fl.error;
-                    reasons.push(String::new());
-                }
-                Err(e) => reasons.push(e.to_string()),
+        let reasons = each_result(out, |i, fl| {
+            for (j, z) in fl.multipliers.iter().enumerate() {
+                mult[(i, j)] = Complex64::new(z.re, z.im);
             }
-        }
+            ln_rho[i] = fl.ln_rho;
+            steps[i] = fl.steps as i64;
+            error[i] = fl.error;
+        });
         let out = (
             mult.into_pyarray(py),
             ln_rho.into_pyarray(py),

@@ -2,8 +2,9 @@
 //! (`ModeSet`), its Ritz model with the precomputed dynamics (`RitzModel`), the one critical
 //! result (`CriticalThrust`), the convergence studies and the batch of jointed beams
 //! (`critical_force_many`, for the maps).
+use super::fields::{py_getters, py_record};
 use super::vehicle::PyVehicleStructure;
-use super::{mat_to_array, to_c};
+use super::{faer_matrix, to_c};
 use crate::{CoreErrorPy, PyCoreResult};
 use flexlv_core::stability::{
     self, check_damping, check_p0, Configuration, CriticalOptions, Dynamics, Kind, RitzMatrices,
@@ -57,24 +58,18 @@ fn rotations(set: &VehicleModes, x: &[f64]) -> PyCoreResult<Array2<f64>> {
     }))
 }
 
-#[pymethods]
-impl PyModeSet {
-    /// Roots lam_i (omega_bar_i = lam_i^2).
-    #[getter]
-    fn lam<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_slice(py, &self.inner.lam)
-    }
-    /// Per mode, the coefficients of every piece nose to tail, 4 each: shape (n, 4 * pieces).
-    #[getter]
-    fn coefficients<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        let c = &self.inner.coef;
-        let p = c.first().map_or(0, Vec::len);
-        Array2::from_shape_fn((c.len(), 4 * p), |(i, j)| c[i][j / 4][j % 4]).into_pyarray(py)
-    }
-    /// Positions x/L of the joints.
-    #[getter]
-    fn joints<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        joint_positions(&self.vehicle).into_pyarray(py)
+py_getters! {
+    PyModeSet as "ModeSet" (self, py) {
+        /// Roots lam_i (omega_bar_i = lam_i^2).
+        lam: Bound<'py, PyArray1<f64>> = PyArray1::from_slice(py, &self.inner.lam);
+        /// Per mode, the coefficients of every piece nose to tail, 4 each: shape (n, 4 * pieces).
+        coefficients: Bound<'py, PyArray2<f64>> = {
+            let c = &self.inner.coef;
+            let p = c.first().map_or(0, Vec::len);
+            Array2::from_shape_fn((c.len(), 4 * p), |(i, j)| c[i][j / 4][j % 4]).into_pyarray(py)
+        };
+        /// Positions x/L of the joints.
+        joints: Bound<'py, PyArray1<f64>> = joint_positions(&self.vehicle).into_pyarray(py);
     }
     /// phi_i^(derivative)(x), shape (len(x), n); x/L from the nose in [0, 1].
     #[pyo3(signature = (x, derivative=0))]
@@ -152,55 +147,32 @@ impl PyRitzModel {
     }
 }
 
-#[pymethods]
-impl PyRitzModel {
+py_getters! {
+    PyRitzModel as "RitzModel" (self, py) {
+        /// Number of modes N.
+        n: usize = self.inner.n();
+        /// The modes (admissible functions).
+        modes: PyModeSet = PyModeSet {
+            inner: self.inner.modes.clone(),
+            vehicle: self.vehicle.clone(),
+        };
+        /// omega_1(0) = lam_1^2.
+        omega1: f64 = self.inner.omega1();
+        mass: Bound<'py, PyArray2<f64>> = faer_matrix(py, &self.inner.m);
+        k0: Bound<'py, PyArray2<f64>> = faer_matrix(py, &self.inner.k0);
+        g: Bound<'py, PyArray2<f64>> = faer_matrix(py, &self.inner.g);
+        f: Bound<'py, PyArray2<f64>> = faer_matrix(py, &self.inner.f);
+        /// Joint dashpot damping matrix (non-dimensional time).
+        c_joint: Bound<'py, PyArray2<f64>> = faer_matrix(py, &self.inner.c_joint);
+    }
     #[new]
     fn new(py: Python<'_>, structure: &PyVehicleStructure, n_modes: usize) -> PyCoreResult<Self> {
         Self::build(py, structure.inner.clone(), n_modes)
     }
-    /// Number of modes N.
-    #[getter]
-    fn n(&self) -> usize {
-        self.inner.n()
-    }
-    /// The modes (admissible functions).
-    #[getter]
-    fn modes(&self) -> PyModeSet {
-        PyModeSet {
-            inner: self.inner.modes.clone(),
-            vehicle: self.vehicle.clone(),
-        }
-    }
-    /// omega_1(0) = lam_1^2.
-    #[getter]
-    fn omega1(&self) -> f64 {
-        self.inner.omega1()
-    }
-    #[getter]
-    fn mass<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        mat_to_array(&self.inner.m).into_pyarray(py)
-    }
-    #[getter]
-    fn k0<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        mat_to_array(&self.inner.k0).into_pyarray(py)
-    }
-    #[getter]
-    fn g<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        mat_to_array(&self.inner.g).into_pyarray(py)
-    }
-    #[getter]
-    fn f<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        mat_to_array(&self.inner.f).into_pyarray(py)
-    }
-    /// Joint dashpot damping matrix (non-dimensional time).
-    #[getter]
-    fn c_joint<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        mat_to_array(&self.inner.c_joint).into_pyarray(py)
-    }
     /// K(P0) = K0 - P0 G + P0 F (P0 in units of EI_ref/L^2).
     fn stiffness<'py>(&self, py: Python<'py>, p0: f64) -> PyCoreResult<Bound<'py, PyArray2<f64>>> {
         check_p0(p0)?;
-        Ok(mat_to_array(&self.inner.stiffness(p0)).into_pyarray(py))
+        Ok(faer_matrix(py, &self.inner.stiffness(p0)))
     }
     /// C = diag(2 zeta_i lam_i^2) + C_joint.
     fn damping_matrix<'py>(
@@ -209,7 +181,7 @@ impl PyRitzModel {
         damping: Vec<f64>,
     ) -> PyCoreResult<Bound<'py, PyArray2<f64>>> {
         check_damping(&damping, self.inner.n())?;
-        Ok(mat_to_array(&RitzMatrices::damping_matrix(&self.inner, &damping)).into_pyarray(py))
+        Ok(faer_matrix(py, &RitzMatrices::damping_matrix(&self.inner, &damping)))
     }
     /// mu = omega_bar^2 eigenvalues of M^-1 K(P0), sorted by real part.
     fn mu<'py>(&self, py: Python<'py>, p0: f64) -> PyCoreResult<Bound<'py, PyArray1<Complex64>>> {
@@ -300,21 +272,31 @@ impl PyRitzModel {
     }
 }
 
-/// The first instability of the monitored modes, or none up to the searched limit: the
-/// thrust in N and in units of EI_ref/L^2, the modes, the frequency in rad/s and over
-/// omega_1(0). The fields of `flexlv.CriticalThrust`, which is built from it.
-#[pyclass(name = "CriticalThrust", module = "flexlv._core", frozen, get_all)]
-pub struct PyCriticalThrust {
-    thrust: f64,
-    p0_bar: f64,
-    kind: &'static str,
-    modes: (usize, usize),
-    frequency_rad_s: f64,
-    frequency_bar: f64,
-    n_modes: usize,
-    damped: bool,
-    thrust_max: f64,
-    p0_bar_max: f64,
+py_record! {
+    /// The first instability of the monitored modes, or none up to the searched limit: the
+    /// thrust in N and in units of EI_ref/L^2, the modes, the frequency in rad/s and over
+    /// omega_1(0). The fields of `flexlv.CriticalThrust`, which is built from it.
+    pub struct PyCriticalThrust as "CriticalThrust" {
+        thrust: f64,
+        p0_bar: f64,
+        kind: &'static str,
+        modes: (usize, usize),
+        frequency_rad_s: f64,
+        frequency_bar: f64,
+        n_modes: usize,
+        damped: bool,
+        thrust_max: f64,
+        p0_bar_max: f64,
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "CriticalThrust(thrust={} N, p0_bar={}, kind='{}', modes={:?})",
+            Compact(self.thrust),
+            Compact(self.p0_bar),
+            self.kind,
+            self.modes
+        )
+    }
 }
 
 impl From<CriticalThrust> for PyCriticalThrust {
@@ -331,19 +313,6 @@ impl From<CriticalThrust> for PyCriticalThrust {
             thrust_max: c.thrust_max,
             p0_bar_max: c.p0_bar_max,
         }
-    }
-}
-
-#[pymethods]
-impl PyCriticalThrust {
-    fn __repr__(&self) -> String {
-        format!(
-            "CriticalThrust(thrust={} N, p0_bar={}, kind='{}', modes={:?})",
-            Compact(self.thrust),
-            Compact(self.p0_bar),
-            self.kind,
-            self.modes
-        )
     }
 }
 
@@ -364,44 +333,28 @@ fn readonly<'py, T: numpy::Element>(py: Python<'py>, v: &[T]) -> PyResult<Bound<
     Ok(a)
 }
 
-#[pymethods]
-impl PyCriticalForceBatch {
-    /// P0cr (inf for "none" and "failed").
-    #[getter]
-    fn p0<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        readonly(py, &self.p0)
-    }
-    /// Outcome codes (see `OUTCOMES`): 0 flutter, 1 divergence, -1 none, -2 failed.
-    #[getter]
-    fn kind<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<i8>>> {
-        readonly(py, &self.kind)
-    }
-    /// First mode involved (1-based; 0 for none and failed).
-    #[getter]
-    fn mode_a<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<i16>>> {
-        readonly(py, &self.mode_a)
-    }
-    /// Second mode involved (1-based; 0 for none and failed).
-    #[getter]
-    fn mode_b<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<i16>>> {
-        readonly(py, &self.mode_b)
-    }
-    /// omega / omega_1(0) at P0cr (0 for divergence, none and failed).
-    #[getter]
-    fn frequency<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        readonly(py, &self.frequency)
-    }
-    /// The reason of each failed configuration, "" elsewhere.
-    #[getter]
-    fn error(&self) -> Vec<String> {
-        self.error.clone()
+py_getters! {
+    PyCriticalForceBatch as "CriticalForceBatch" (self, py) {
+        /// P0cr (inf for "none" and "failed").
+        p0: PyResult<Bound<'py, PyArray1<f64>>> = readonly(py, &self.p0);
+        /// Outcome codes (see `OUTCOMES`): 0 flutter, 1 divergence, -1 none, -2 failed.
+        kind: PyResult<Bound<'py, PyArray1<i8>>> = readonly(py, &self.kind);
+        /// First mode involved (1-based; 0 for none and failed).
+        mode_a: PyResult<Bound<'py, PyArray1<i16>>> = readonly(py, &self.mode_a);
+        /// Second mode involved (1-based; 0 for none and failed).
+        mode_b: PyResult<Bound<'py, PyArray1<i16>>> = readonly(py, &self.mode_b);
+        /// omega / omega_1(0) at P0cr (0 for divergence, none and failed).
+        frequency: PyResult<Bound<'py, PyArray1<f64>>> = readonly(py, &self.frequency);
+        /// The reason of each failed configuration, "" elsewhere.
+        error: Vec<String> = self.error.clone();
     }
     fn __len__(&self) -> usize {
         self.p0.len()
     }
 }
 
-fn options(
+/// The options of a critical search.
+pub(crate) fn options(
     n_monitor: usize,
     damping: Option<Vec<f64>>,
     p0_max: f64,

@@ -1,6 +1,7 @@
 //! Bindings of the vehicle: `_core.VehicleStructure` (segments, joints, point masses; the
 //! paper's jointed beam a preset), the SI modal model `_core.ModalModel` and the critical thrust
 //! of modal data from elsewhere. Inputs arrive as typed objects (any object with the fields).
+use super::fields::py_getters;
 use super::structure::{PyCriticalThrust, PyModeSet, PyRitzModel};
 use crate::{field_error, PyCoreResult};
 use flexlv_core::stability::CriticalOptions;
@@ -25,22 +26,31 @@ pub struct SegmentArg {
     rotary_inertia: f64,
 }
 
-/// A joint as it arrives from Python (`flexlv.Joint`).
-#[derive(FromPyObject)]
-pub struct JointArg {
-    kr: f64,
-    ks: f64,
-    cr: f64,
-    cs: f64,
+/// A description the core takes as it is, as it arrives from Python (any object with the
+/// fields), and its conversion: the field list written once.
+macro_rules! py_arg {
+    ($(#[$doc:meta])* $arg:ident => $core:ident { $($field:ident),* $(,)? }) => {
+        $(#[$doc])*
+        #[derive(FromPyObject)]
+        pub struct $arg {
+            $($field: f64,)*
+        }
+        impl From<&$arg> for $core {
+            fn from(a: &$arg) -> Self {
+                Self { $($field: a.$field,)* }
+            }
+        }
+    };
 }
 
-/// A point mass as it arrives from Python (`flexlv.PointMass`).
-#[derive(FromPyObject)]
-pub struct PointMassArg {
-    x: f64,
-    mass: f64,
-    inertia: f64,
-}
+py_arg!(
+    /// A joint as it arrives from Python (`flexlv.Joint`).
+    JointArg => Joint { kr, ks, cr, cs }
+);
+py_arg!(
+    /// A point mass as it arrives from Python (`flexlv.PointMass`).
+    PointMassArg => PointMass { x, mass, inertia }
+);
 
 /// The validated vehicle structure (SI description, non-dimensional chain).
 #[pyclass(name = "VehicleStructure", module = "flexlv._core", frozen)]
@@ -48,8 +58,32 @@ pub struct PyVehicleStructure {
     pub inner: Arc<Vehicle>,
 }
 
-#[pymethods]
-impl PyVehicleStructure {
+py_getters! {
+    PyVehicleStructure as "VehicleStructure" (self, py) {
+        /// Total length L, m.
+        length: f64 = self.inner.length;
+        /// Total mass, kg.
+        mass: f64 = self.inner.mass();
+        /// Reference bending stiffness EI_ref (length-weighted mean), N m^2.
+        ei_ref: f64 = self.inner.ei_ref;
+        /// Reference mass per length m_ref (length-weighted mean), kg/m.
+        m_ref: f64 = self.inner.m_ref;
+        /// tau = sqrt(m_ref L^4 / EI_ref), s.
+        time_scale: f64 = self.inner.time_scale();
+        /// EI_ref / L^2, N.
+        force_scale: f64 = self.inner.force_scale();
+        /// Positions of the stations (piece ends), x/L.
+        stations: Bound<'py, PyArray1<f64>> = self
+            .inner
+            .stations
+            .iter()
+            .map(|s| s.x)
+            .collect::<Vec<_>>()
+            .into_pyarray(py);
+        /// Positions x/L of the joints.
+        joints: Bound<'py, PyArray1<f64>> =
+            super::structure::joint_positions(&self.inner).into_pyarray(py);
+    }
     #[new]
     fn new(
         segments: Vec<SegmentArg>,
@@ -66,23 +100,8 @@ impl PyVehicleStructure {
                 rotary_inertia: a.rotary_inertia,
             })
             .collect();
-        let j: Vec<Joint> = joints
-            .iter()
-            .map(|a| Joint {
-                kr: a.kr,
-                ks: a.ks,
-                cr: a.cr,
-                cs: a.cs,
-            })
-            .collect();
-        let p: Vec<PointMass> = point_masses
-            .iter()
-            .map(|a| PointMass {
-                x: a.x,
-                mass: a.mass,
-                inertia: a.inertia,
-            })
-            .collect();
+        let j: Vec<Joint> = joints.iter().map(Joint::from).collect();
+        let p: Vec<PointMass> = point_masses.iter().map(PointMass::from).collect();
         let v = Vehicle::new(&s, &j, &p).map_err(field_error)?;
         Ok(Self { inner: Arc::new(v) })
     }
@@ -96,51 +115,6 @@ impl PyVehicleStructure {
         })
     }
 
-    /// Total length L, m.
-    #[getter]
-    fn length(&self) -> f64 {
-        self.inner.length
-    }
-    /// Total mass, kg.
-    #[getter]
-    fn mass(&self) -> f64 {
-        self.inner.mass()
-    }
-    /// Reference bending stiffness EI_ref (length-weighted mean), N m^2.
-    #[getter]
-    fn ei_ref(&self) -> f64 {
-        self.inner.ei_ref
-    }
-    /// Reference mass per length m_ref (length-weighted mean), kg/m.
-    #[getter]
-    fn m_ref(&self) -> f64 {
-        self.inner.m_ref
-    }
-    /// tau = sqrt(m_ref L^4 / EI_ref), s.
-    #[getter]
-    fn time_scale(&self) -> f64 {
-        self.inner.time_scale()
-    }
-    /// EI_ref / L^2, N.
-    #[getter]
-    fn force_scale(&self) -> f64 {
-        self.inner.force_scale()
-    }
-    /// Positions of the stations (piece ends), x/L.
-    #[getter]
-    fn stations<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        self.inner
-            .stations
-            .iter()
-            .map(|s| s.x)
-            .collect::<Vec<_>>()
-            .into_pyarray(py)
-    }
-    /// Positions x/L of the joints.
-    #[getter]
-    fn joints<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        super::structure::joint_positions(&self.inner).into_pyarray(py)
-    }
     /// Axial compression per unit thrust N(x)/P0 at x/L.
     fn axial_load<'py>(
         &self,
@@ -200,27 +174,16 @@ fn square<'py>(py: Python<'py>, n: usize, v: &[f64]) -> PyResult<Bound<'py, PyAr
         .into_pyarray(py))
 }
 
-#[pymethods]
-impl PyModalModel {
-    #[getter]
-    fn k<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        square(py, self.inner.n_modes(), self.inner.stiffness())
-    }
-    #[getter]
-    fn c<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        square(py, self.inner.n_modes(), self.inner.damping())
-    }
-    #[getter]
-    fn b<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        self.inner.force_vector().to_vec().into_pyarray(py)
-    }
-    #[getter]
-    fn slope<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        self.inner.slope_vector().to_vec().into_pyarray(py)
-    }
-    #[getter]
-    fn deflection<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        self.inner.deflection_vector().to_vec().into_pyarray(py)
+py_getters! {
+    PyModalModel as "ModalModel" (self, py) {
+        k: PyResult<Bound<'py, PyArray2<f64>>> =
+            square(py, self.inner.n_modes(), self.inner.stiffness());
+        c: PyResult<Bound<'py, PyArray2<f64>>> =
+            square(py, self.inner.n_modes(), self.inner.damping());
+        b: Bound<'py, PyArray1<f64>> = self.inner.force_vector().to_vec().into_pyarray(py);
+        slope: Bound<'py, PyArray1<f64>> = self.inner.slope_vector().to_vec().into_pyarray(py);
+        deflection: Bound<'py, PyArray1<f64>> =
+            self.inner.deflection_vector().to_vec().into_pyarray(py);
     }
 }
 
