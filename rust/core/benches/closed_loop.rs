@@ -5,30 +5,17 @@ use flexlv_core::closed_loop::{
     analyse, AdaptiveNotchConfig, Airframe, ClosedLoop, ElasticModel, LoopConfig, NotchMode,
 };
 use flexlv_core::pitch::{Actuator, Biquad, Controller, RigidPitch};
-use flexlv_core::vehicle::{Joint, Segment, Vehicle, VehicleRitz};
+use flexlv_core::vehicle::VehicleRitz;
 use std::hint::black_box;
 
 mod common;
+#[path = "../tests/common/paper.rs"]
+mod paper;
 use common::ThreadCpuTime;
-use criterion::measurement::WallTime;
 
 fn setup() -> (LoopConfig, ElasticModel) {
     // the paper's vehicle in SI at P0 = 102 EI/L², IMU at 0.04 L, force at the tail
-    let (ei, m, l) = (8.1997e10, 1500.0, 20.0);
-    let seg = |length| Segment {
-        length,
-        ei,
-        mass_per_length: m,
-        shear_stiffness: f64::INFINITY,
-        rotary_inertia: 0.0,
-    };
-    let joint = Joint {
-        kr: 3000.0 * ei / l,
-        ks: 3000.0 * ei / l.powi(3),
-        cr: 0.0,
-        cs: 0.0,
-    };
-    let v = Vehicle::new(&[seg(4.0), seg(16.0)], &[joint], &[]).unwrap();
+    let (v, l) = (paper::paper(), paper::L);
     let ritz = VehicleRitz::new(&v, 8).unwrap();
     let el = v
         .elastic_model(&ritz, 102.0 * v.force_scale(), &[0.005; 8], 0.04 * l, l)
@@ -89,9 +76,5 @@ fn bench_cpu(c: &mut Criterion<ThreadCpuTime>) {
 }
 
 criterion_group!(benches, bench);
-criterion_group! {
-    name = benches_cpu;
-    config = Criterion::default().with_measurement(ThreadCpuTime { wall: WallTime });
-    targets = bench_cpu
-}
+common::cpu_group!(benches_cpu, bench_cpu);
 criterion_main!(benches, benches_cpu);

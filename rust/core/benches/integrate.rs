@@ -10,7 +10,6 @@ use std::hint::black_box;
 
 mod common;
 use common::ThreadCpuTime;
-use criterion::measurement::WallTime;
 
 fn system(n: usize, damped: bool) -> ModalSystem {
     let k: Vec<f64> = (0..n * n)
@@ -38,6 +37,15 @@ fn system(n: usize, damped: bool) -> ModalSystem {
 
 const STEPS: u64 = 1000;
 
+/// [`STEPS`] steps under a slowly varying force; the first coordinate after them.
+fn run_steps(s: &mut impl Stepper) -> f64 {
+    for j in 0..STEPS {
+        let f = (j as f64 * 1e-3).sin();
+        s.step(black_box(f), black_box(f)).unwrap();
+    }
+    black_box(s.q()[0])
+}
+
 fn bench_steps(c: &mut Criterion) {
     let mut g = c.benchmark_group("integrate_step");
     g.throughput(Throughput::Elements(STEPS));
@@ -49,25 +57,13 @@ fn bench_steps(c: &mut Criterion) {
             nm.set_state(0.0, &vec![1e-3; n], &vec![0.0; n], 0.0)
                 .unwrap();
             g.bench_function(BenchmarkId::new("newmark", &label), |bch| {
-                bch.iter(|| {
-                    for j in 0..STEPS {
-                        let f = (j as f64 * 1e-3).sin();
-                        nm.step(black_box(f), black_box(f)).unwrap();
-                    }
-                    black_box(nm.q()[0])
-                })
+                bch.iter(|| run_steps(&mut nm))
             });
             let mut rk = Rk4::new(&sys, 1e-5).unwrap();
             rk.set_state(0.0, &vec![1e-3; n], &vec![0.0; n], 0.0)
                 .unwrap();
             g.bench_function(BenchmarkId::new("rk4", &label), |bch| {
-                bch.iter(|| {
-                    for j in 0..STEPS {
-                        let f = (j as f64 * 1e-3).sin();
-                        rk.step(black_box(f), black_box(f)).unwrap();
-                    }
-                    black_box(rk.q()[0])
-                })
+                bch.iter(|| run_steps(&mut rk))
             });
         }
     }
@@ -80,15 +76,7 @@ fn bench_steps_cpu(c: &mut Criterion<ThreadCpuTime>) {
     let sys = system(8, false);
     let mut nm = Newmark::new(&sys, 1e-4, NewmarkParams::default()).unwrap();
     nm.set_state(0.0, &[1e-3; 8], &[0.0; 8], 0.0).unwrap();
-    g.bench_function("newmark/n8", |bch| {
-        bch.iter(|| {
-            for j in 0..STEPS {
-                let f = (j as f64 * 1e-3).sin();
-                nm.step(black_box(f), black_box(f)).unwrap();
-            }
-            black_box(nm.q()[0])
-        })
-    });
+    g.bench_function("newmark/n8", |bch| bch.iter(|| run_steps(&mut nm)));
     // the whole-grid run as the binding calls it: 1000 steps, q written per step
     let forces: Vec<f64> = (0..=STEPS).map(|j| (j as f64 * 1e-3).sin()).collect();
     let mut q_out = vec![0.0; (STEPS as usize + 1) * 8];
@@ -100,22 +88,10 @@ fn bench_steps_cpu(c: &mut Criterion<ThreadCpuTime>) {
     });
     let mut rk = Rk4::new(&sys, 1e-5).unwrap();
     rk.set_state(0.0, &[1e-3; 8], &[0.0; 8], 0.0).unwrap();
-    g.bench_function("rk4/n8", |bch| {
-        bch.iter(|| {
-            for j in 0..STEPS {
-                let f = (j as f64 * 1e-3).sin();
-                rk.step(black_box(f), black_box(f)).unwrap();
-            }
-            black_box(rk.q()[0])
-        })
-    });
+    g.bench_function("rk4/n8", |bch| bch.iter(|| run_steps(&mut rk)));
     g.finish();
 }
 
 criterion_group!(benches, bench_steps);
-criterion_group! {
-    name = benches_cpu;
-    config = Criterion::default().with_measurement(ThreadCpuTime { wall: WallTime });
-    targets = bench_steps_cpu
-}
+common::cpu_group!(benches_cpu, bench_steps_cpu);
 criterion_main!(benches, benches_cpu);

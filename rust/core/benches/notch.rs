@@ -5,9 +5,9 @@ use std::hint::black_box;
 
 mod common;
 use common::ThreadCpuTime;
-use criterion::measurement::WallTime;
 
-use criterion::{criterion_group, BatchSize, Criterion, Throughput};
+use criterion::measurement::Measurement;
+use criterion::{criterion_group, BatchSize, BenchmarkGroup, Criterion, Throughput};
 use flexlv_core::notch::{
     AdaptiveNotch, AdaptiveNotchCascade, AdaptiveNotchConfig, NotchCascadeConfig,
     NotchCoefficients, NotchState,
@@ -23,6 +23,23 @@ fn signal(n: usize) -> Vec<f64> {
             (2.0 * core::f64::consts::PI * 50.0 * t / FS).sin() + 0.3 * (1.713 * t).sin()
         })
         .collect()
+}
+
+/// The fixed and the adaptive notch over the block `x`, in the group `g`.
+fn fixed_and_adaptive_blocks<M: Measurement>(
+    g: &mut BenchmarkGroup<'_, M>,
+    x: &[f64],
+    out: &mut [f64],
+    state: &mut NotchState,
+    notch: &mut AdaptiveNotch,
+) {
+    let coeffs = NotchCoefficients::new(50.0, 10.0, FS).unwrap();
+    g.bench_function("fixed", |b| {
+        b.iter(|| state.process_block(&coeffs, black_box(x), out).unwrap())
+    });
+    g.bench_function("adaptive", |b| {
+        b.iter(|| notch.process_block(black_box(x), out).unwrap())
+    });
 }
 
 fn benches(c: &mut Criterion) {
@@ -61,16 +78,7 @@ fn benches(c: &mut Criterion) {
     g.throughput(Throughput::Elements(BLOCK as u64));
     let mut out = vec![0.0; BLOCK];
     let mut alpha = vec![0.0; BLOCK];
-    g.bench_function("fixed", |b| {
-        b.iter(|| {
-            state
-                .process_block(&coeffs, black_box(&x), &mut out)
-                .unwrap()
-        })
-    });
-    g.bench_function("adaptive", |b| {
-        b.iter(|| notch.process_block(black_box(&x), &mut out).unwrap())
-    });
+    fixed_and_adaptive_blocks(&mut g, &x, &mut out, &mut state, &mut notch);
     g.bench_function("cascade2", |b| {
         b.iter(|| cascade.process_block(black_box(&x2), &mut out).unwrap())
     });
@@ -201,30 +209,16 @@ fn latency_floor(c: &mut Criterion) {
 fn blocks_cpu(c: &mut Criterion<ThreadCpuTime>) {
     let x = signal(BLOCK);
     let mut out = vec![0.0; BLOCK];
-    let coeffs = NotchCoefficients::new(50.0, 10.0, FS).unwrap();
     let mut state = NotchState::default();
     let mut notch = AdaptiveNotch::new(AdaptiveNotchConfig::new(FS, 40.0, 10.0)).unwrap();
     let mut g = c.benchmark_group("notch_block4096_cpu");
     g.throughput(Throughput::Elements(BLOCK as u64));
-    g.bench_function("fixed", |b| {
-        b.iter(|| {
-            state
-                .process_block(&coeffs, black_box(&x), &mut out)
-                .unwrap()
-        })
-    });
-    g.bench_function("adaptive", |b| {
-        b.iter(|| notch.process_block(black_box(&x), &mut out).unwrap())
-    });
+    fixed_and_adaptive_blocks(&mut g, &x, &mut out, &mut state, &mut notch);
     g.finish();
 }
 
 criterion_group!(notch_benches, benches, latency_floor);
-criterion_group! {
-    name = notch_benches_cpu;
-    config = Criterion::default().with_measurement(ThreadCpuTime { wall: WallTime });
-    targets = blocks_cpu
-}
+common::cpu_group!(notch_benches_cpu, blocks_cpu);
 
 fn main() {
     notch_benches();

@@ -64,15 +64,14 @@ impl fmt::Display for CoreError {
 #[cfg(feature = "std")]
 impl std::error::Error for CoreError {}
 
-/// Check `lo < value < hi` (open interval) and finiteness.
-pub fn check_open(
+/// `value` when finite and `inside`, otherwise the error naming `name`, its range and the value.
+pub(crate) fn check_range(
     name: &'static str,
     value: f64,
-    lo: f64,
-    hi: f64,
+    inside: bool,
     allowed: &'static str,
 ) -> CoreResult<f64> {
-    if value.is_finite() && value > lo && value < hi {
+    if value.is_finite() && inside {
         Ok(value)
     } else {
         Err(CoreError::InvalidParameter {
@@ -83,24 +82,31 @@ pub fn check_open(
     }
 }
 
-/// Check `lo <= value <= hi` (closed interval) and finiteness.
-pub fn check_closed(
-    name: &'static str,
-    value: f64,
-    lo: f64,
-    hi: f64,
-    allowed: &'static str,
-) -> CoreResult<f64> {
-    if value.is_finite() && value >= lo && value <= hi {
-        Ok(value)
-    } else {
-        Err(CoreError::InvalidParameter {
-            name,
-            allowed,
-            value,
-        })
-    }
+/// A public check of `value` in an interval from `lo` to `hi`, `$inside` deciding the ends.
+macro_rules! interval_check {
+    ($(#[$doc:meta])* $check:ident: $inside:expr) => {
+        $(#[$doc])*
+        pub fn $check(
+            name: &'static str,
+            value: f64,
+            lo: f64,
+            hi: f64,
+            allowed: &'static str,
+        ) -> CoreResult<f64> {
+            let inside: fn(f64, f64, f64) -> bool = $inside;
+            check_range(name, value, inside(value, lo, hi), allowed)
+        }
+    };
 }
+
+interval_check!(
+    /// Check `lo < value < hi` (open interval) and finiteness.
+    check_open: |v, lo, hi| v > lo && v < hi
+);
+interval_check!(
+    /// Check `lo <= value <= hi` (closed interval) and finiteness.
+    check_closed: |v, lo, hi| v >= lo && v <= hi
+);
 
 /// A value quoted compactly in a message, as C's `%.6g` (and Python's `f"{v:.6g}"`): six
 /// significant digits, trailing zeros dropped, an exponent outside 1e-4 ≤ |v| < 1e6 —

@@ -1,58 +1,29 @@
 //! The pitch loop in the core: exact discretisation, actuator limits, simulation vs linear
 //! analysis, divergence reporting, bad parameters, no allocation per step.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use flexlv_core::closed_loop::plant::ContinuousPlant;
 use flexlv_core::closed_loop::{
     analyse, simulate, AdaptiveNotchConfig, Airframe, ClosedLoop, ElasticModel, LoopConfig,
     NotchMode,
 };
 use flexlv_core::pitch::{Actuator, ActuatorDynamics, Biquad, Controller, RigidPitch};
-use flexlv_core::vehicle::{Joint, Segment, Vehicle, VehicleRitz};
+use flexlv_core::vehicle::VehicleRitz;
 use flexlv_core::CoreError;
 
-struct Counting;
-// per-thread count: the test harness runs other tests (which allocate) in parallel threads
-thread_local! {
-    static ALLOCS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
-}
-static TOTAL: AtomicUsize = AtomicUsize::new(0);
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.with(|c| c.set(c.get() + 1));
-        TOTAL.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-}
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+#[path = "common/counting.rs"]
+mod counting;
+use counting::{allocations, total};
+#[path = "common/paper.rs"]
+mod paper;
 
 const FS: f64 = 1000.0;
 
 /// The paper's vehicle in SI (L1 = 4 m, L2 = 16 m, EI = 8.1997e10 N m², 1500 kg/m,
 /// kr = ks·L² = 3000 EI/L) under `p0` in units of EI/L², IMU at 0.04 L, force at the tail.
 fn elastic(p0: f64, n: usize) -> ElasticModel {
-    let (ei, m, l) = (8.1997e10, 1500.0, 20.0);
-    let seg = |length| Segment {
-        length,
-        ei,
-        mass_per_length: m,
-        shear_stiffness: f64::INFINITY,
-        rotary_inertia: 0.0,
-    };
-    let joint = Joint {
-        kr: 3000.0 * ei / l,
-        ks: 3000.0 * ei / l.powi(3),
-        cr: 0.0,
-        cs: 0.0,
-    };
-    let v = Vehicle::new(&[seg(4.0), seg(16.0)], &[joint], &[]).unwrap();
+    let v = paper::paper();
     let ritz = VehicleRitz::new(&v, n).unwrap();
+    let l = paper::L;
     v.elastic_model(&ritz, p0 * v.force_scale(), &vec![0.005; n], 0.04 * l, l)
         .unwrap()
 }
@@ -257,23 +228,21 @@ fn bad_parameters_are_typed_errors() {
         name(Actuator::new(0.01, 1.0, 0.0).unwrap_err()),
         "deflection_limit"
     );
-    let mut cfg = config(NotchMode::Off, 1.0, 1.0);
-    cfg.fs = 0.0;
-    assert_eq!(
-        name(ClosedLoop::new(cfg, &af(&cfg, None)).unwrap_err()),
-        "fs"
-    );
-    let mut cfg = config(NotchMode::Off, 1.0, 1.0);
+    let base = config(NotchMode::Off, 1.0, 1.0);
+    let (mut fs0, mut delayed) = (base, base);
+    fs0.fs = 0.0;
+    delayed.delay_samples = 3;
+    for (cfg, expected) in [(fs0, "fs"), (delayed, "delay_samples")] {
+        assert_eq!(
+            name(ClosedLoop::new(cfg, &af(&cfg, None)).unwrap_err()),
+            expected
+        );
+    }
+    let mut cfg = base;
     cfg.actuator.dynamics = ActuatorDynamics::FirstOrder { tau: -1.0 };
     assert_eq!(
         name(analyse(&cfg, &af(&cfg, None), None).unwrap_err()),
         "tau"
-    );
-    let mut cfg = config(NotchMode::Off, 1.0, 1.0);
-    cfg.delay_samples = 3;
-    assert_eq!(
-        name(ClosedLoop::new(cfg, &af(&cfg, None)).unwrap_err()),
-        "delay_samples"
     );
     let cfg = config(NotchMode::Off, 1.0, 1.0);
     assert_eq!(
@@ -316,13 +285,13 @@ fn a_loop_step_does_not_allocate() {
     let airframe = af(&c, Some(&el));
     let mut lp = ClosedLoop::new(c, &airframe).unwrap();
     lp.step(0.0035);
-    let before = ALLOCS.with(|c| c.get());
+    let before = allocations();
     let mut acc = 0.0;
     for _ in 0..5000 {
         acc += lp.step(0.0035).delta; // includes rate-limited steps at the start
     }
-    assert_eq!(ALLOCS.with(|c| c.get()), before);
-    assert!(TOTAL.load(Ordering::Relaxed) > 0); // the allocator is live
+    assert_eq!(allocations(), before);
+    assert!(total() > 0); // the allocator is live
     assert!(acc.is_finite());
 }
 

@@ -6,47 +6,27 @@
 use flexlv_core::closed_loop::plant::{Airframe, ContinuousPlant};
 use flexlv_core::flight::{
     flight_plant, loop_airframe, nulling_weights, rigid_pitch, Actuator, Aerodynamics, Control,
-    Engine, FlightError, FlightSetup, RigidBody, Sensor, SensorKind, SloshMode,
+    Engine, FlightError, FlightPlant, FlightSetup, RigidBody, Sensor, SensorKind, SloshMode,
 };
 use flexlv_core::nalgebra::{Complex, DMatrix, DVector};
 use flexlv_core::pitch::{Actuator as PitchActuator, FlightCondition, RigidPitch};
-use flexlv_core::vehicle::{Joint, Segment, Vehicle, VehicleRitz};
+use flexlv_core::vehicle::{Segment, Vehicle, VehicleRitz};
+
+#[path = "common/paper.rs"]
+mod paper;
+use paper::paper;
 
 fn uniform(length: f64, mass: f64) -> Vehicle {
-    Vehicle::new(
-        &[Segment {
-            length,
-            ei: 5e10,
-            mass_per_length: mass / length,
-            shear_stiffness: f64::INFINITY,
-            rotary_inertia: 0.0,
-        }],
-        &[],
-        &[],
-    )
-    .unwrap()
+    Vehicle::new(&[Segment::bernoulli(length, 5e10, mass / length)], &[], &[]).unwrap()
 }
 
-fn paper() -> Vehicle {
-    let ei = 8.1997e10;
-    let seg = |l: f64| Segment {
-        length: l,
-        ei,
-        mass_per_length: 1500.0,
-        shear_stiffness: f64::INFINITY,
-        rotary_inertia: 0.0,
-    };
-    Vehicle::new(
-        &[seg(4.0), seg(16.0)],
-        &[Joint {
-            kr: 3000.0 * ei / 20.0,
-            ks: 3000.0 * ei / 8000.0,
-            cr: 0.0,
-            cs: 0.0,
-        }],
-        &[],
-    )
-    .unwrap()
+/// The plant's pole in the upper half plane whose modulus is nearest `w`.
+fn pole_near(p: &FlightPlant, w: f64) -> Complex<f64> {
+    p.poles()
+        .into_iter()
+        .filter(|z| z.im > 0.0)
+        .min_by(|x, y| (x.norm() - w).abs().total_cmp(&(y.norm() - w).abs()))
+        .unwrap()
 }
 
 fn attitude(x: f64) -> Sensor {
@@ -128,12 +108,7 @@ fn slosh_pole_at_the_pendulum_frequency() {
     let a = t / (30_000.0 + 10.0);
     assert!((p.axial_acceleration - a).abs() < 1e-12 * a);
     let w = (a / 0.6).sqrt();
-    let pole = p
-        .poles()
-        .into_iter()
-        .filter(|z| z.im > 0.0)
-        .min_by(|x, y| (x.norm() - w).abs().total_cmp(&(y.norm() - w).abs()))
-        .unwrap();
+    let pole = pole_near(&p, w);
     assert!((pole.norm() - w).abs() < 2e-3 * w, "{pole} vs {w}");
     assert!(pole.re.abs() < 1e-9 * w, "undamped pendulum: {pole}");
     // with damping the pole moves into the left half plane at about ζ·ω
@@ -147,12 +122,7 @@ fn slosh_pole_at_the_pendulum_frequency() {
         },
     )
     .unwrap();
-    let pole = p
-        .poles()
-        .into_iter()
-        .filter(|z| z.im > 0.0)
-        .min_by(|x, y| (x.norm() - w).abs().total_cmp(&(y.norm() - w).abs()))
-        .unwrap();
+    let pole = pole_near(&p, w);
     assert!((-pole.re / pole.norm() - 0.05).abs() < 2e-3, "{pole}");
 }
 

@@ -124,38 +124,38 @@ fn grid_error<S: Stepper>(st: &mut S, ex: &Exact, t_end: f64) -> f64 {
     err
 }
 
+/// The grid errors up to t̄ = 2 of the steppers `make(dt)` for the steps `dts` fall by a factor
+/// within `ratio` from each step to the next (`method` names them in the message).
+fn assert_error_ratios<S: Stepper>(
+    ex: &Exact,
+    dts: [f64; 3],
+    make: impl Fn(f64) -> S,
+    ratio: std::ops::Range<f64>,
+    method: &str,
+) {
+    let errs: Vec<f64> = dts
+        .iter()
+        .map(|&dt| grid_error(&mut make(dt), ex, 2.0))
+        .collect();
+    for w in errs.windows(2) {
+        assert!(ratio.contains(&(w[0] / w[1])), "{method} ratios {errs:?}");
+    }
+}
+
 #[test]
 fn rk4_converges_at_fourth_order() {
     let ex = Exact::new(4, 11, true);
     let sys = ex.system();
-    let errs: Vec<f64> = [0.02, 0.01, 0.005]
-        .iter()
-        .map(|&dt| grid_error(&mut Rk4::new(&sys, dt).unwrap(), &ex, 2.0))
-        .collect();
-    for w in errs.windows(2) {
-        let ratio = w[0] / w[1];
-        assert!((14.0..18.0).contains(&ratio), "RK4 ratios {errs:?}");
-    }
+    let rk4 = |dt| Rk4::new(&sys, dt).unwrap();
+    assert_error_ratios(&ex, [0.02, 0.01, 0.005], rk4, 14.0..18.0, "RK4");
 }
 
 #[test]
 fn newmark_converges_at_second_order() {
     let ex = Exact::new(4, 12, true);
     let sys = ex.system();
-    let errs: Vec<f64> = [0.004, 0.002, 0.001]
-        .iter()
-        .map(|&dt| {
-            grid_error(
-                &mut Newmark::new(&sys, dt, NewmarkParams::default()).unwrap(),
-                &ex,
-                2.0,
-            )
-        })
-        .collect();
-    for w in errs.windows(2) {
-        let ratio = w[0] / w[1];
-        assert!((3.7..4.3).contains(&ratio), "Newmark ratios {errs:?}");
-    }
+    let newmark = |dt| Newmark::new(&sys, dt, NewmarkParams::default()).unwrap();
+    assert_error_ratios(&ex, [0.004, 0.002, 0.001], newmark, 3.7..4.3, "Newmark");
 }
 
 #[test]

@@ -13,6 +13,15 @@ fn tone(f: f64, n: usize, amp: f64) -> Vec<f64> {
         .collect()
 }
 
+/// A tone of `amp` at `f` in a disturbance of `hum_amp` ([`hum`]), n samples.
+fn tone_in_hum(f: f64, n: usize, amp: f64, hum_amp: f64) -> Vec<f64> {
+    tone(f, n, amp)
+        .iter()
+        .zip(hum(n, hum_amp))
+        .map(|(a, b)| a + b)
+        .collect()
+}
+
 /// A deterministic broadband disturbance (sum of incommensurate tones), mean |x| ≈ 0.5·amp.
 fn hum(n: usize, amp: f64) -> Vec<f64> {
     (0..n)
@@ -72,11 +81,7 @@ fn scale_free_the_estimate_does_not_depend_on_the_amplitude() {
 
 #[test]
 fn coefficients_filter_another_channel_exactly_like_the_adaptive_notch() {
-    let x: Vec<f64> = tone(50.0, 1500, 1.0)
-        .iter()
-        .zip(hum(1500, 0.2))
-        .map(|(a, b)| a + b)
-        .collect();
+    let x = tone_in_hum(50.0, 1500, 1.0, 0.2);
     let mut n = notch(40.0);
     let mut other = NotchState::default();
     for &v in &x {
@@ -89,11 +94,7 @@ fn coefficients_filter_another_channel_exactly_like_the_adaptive_notch() {
 
 #[test]
 fn block_processing_equals_sample_by_sample() {
-    let x: Vec<f64> = tone(80.0, 4000, 2.0)
-        .iter()
-        .zip(hum(4000, 0.5))
-        .map(|(a, b)| a + b)
-        .collect();
+    let x = tone_in_hum(80.0, 4000, 2.0, 0.5);
     let mut a = notch(60.0);
     let mut b = notch(60.0);
     let mut out = vec![0.0; x.len()];
@@ -138,11 +139,7 @@ fn follows_a_frequency_step() {
 
 #[test]
 fn non_finite_samples_are_skipped_as_if_absent() {
-    let x: Vec<f64> = tone(50.0, 2000, 1.0)
-        .iter()
-        .zip(hum(2000, 0.3))
-        .map(|(a, b)| a + b)
-        .collect();
+    let x = tone_in_hum(50.0, 2000, 1.0, 0.3);
     let mut clean = notch(35.0);
     let mut dirty = notch(35.0);
     let bad = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e101, -1e300];

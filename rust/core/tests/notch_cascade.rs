@@ -23,6 +23,22 @@ fn run<const N: usize>(c: &mut AdaptiveNotchCascade<N>, x: &[f64]) -> Vec<f64> {
     y
 }
 
+/// A cascade of capacity N with sections started at `start` (width `bw`) run over two tones in
+/// a hum of 0.05, `n` samples at `fs`: its output and its final centres.
+fn locked<const N: usize>(
+    fs: f64,
+    tones: [f64; 2],
+    start: &[f64],
+    bw: f64,
+    n: usize,
+) -> (Vec<f64>, Vec<f64>) {
+    let x = two_tones(tones[0], tones[1], fs, n, 0.05);
+    let cfg = NotchCascadeConfig::<N>::new(fs, start, bw).unwrap();
+    let mut c = AdaptiveNotchCascade::<N>::new(cfg).unwrap();
+    let y = run(&mut c, &x);
+    (y, freqs(&c))
+}
+
 fn freqs<const N: usize>(c: &AdaptiveNotchCascade<N>) -> Vec<f64> {
     let mut f = vec![0.0; c.len()];
     c.frequencies(&mut f).unwrap();
@@ -41,11 +57,7 @@ fn assert_one_section_per_tone(f: &[f64], tones: &[f64], tol: f64) {
 fn locks_each_section_on_its_own_mode_launcher_bending() {
     // a 70 m launcher's first two bending modes, sampled at 100 Hz, started 15 % off
     let fs = 100.0;
-    let x = two_tones(1.05, 2.8, fs, 60_000, 0.05);
-    let cfg = NotchCascadeConfig::<4>::new(fs, &[0.9, 3.2], 0.2).unwrap();
-    let mut c = AdaptiveNotchCascade::new(cfg).unwrap();
-    run(&mut c, &x);
-    let f = freqs(&c);
+    let (_, f) = locked::<4>(fs, [1.05, 2.8], &[0.9, 3.2], 0.2, 60_000);
     assert!((f[0] - 1.05).abs() < 0.01 * 1.05, "{f:?}");
     assert!((f[1] - 2.8).abs() < 0.01 * 2.8, "{f:?}");
 }
@@ -53,11 +65,8 @@ fn locks_each_section_on_its_own_mode_launcher_bending() {
 #[test]
 fn locks_each_section_on_its_own_mode_at_1khz() {
     let fs = 1000.0;
-    let x = two_tones(50.0, 120.0, fs, 40_000, 0.05);
-    let cfg = NotchCascadeConfig::<4>::new(fs, &[40.0, 140.0], 10.0).unwrap();
-    let mut c = AdaptiveNotchCascade::new(cfg).unwrap();
-    let y = run(&mut c, &x);
-    assert_one_section_per_tone(&freqs(&c), &[50.0, 120.0], 0.01);
+    let (y, f) = locked::<4>(fs, [50.0, 120.0], &[40.0, 140.0], 10.0, 40_000);
+    assert_one_section_per_tone(&f, &[50.0, 120.0], 0.01);
     // both tones removed: what is left is the (partly notched) hum
     let tail = y[35_000..].iter().map(|v| v.abs()).fold(0.0, f64::max);
     assert!(tail < 0.15, "residual {tail}");
@@ -70,17 +79,9 @@ fn sections_started_at_the_same_frequency_end_on_different_modes() {
         (1000.0, [50.0, 120.0], 100.0, 10.0),
         (100.0, [1.05, 2.8], 1.8, 0.2),
     ] {
-        let x = two_tones(
-            tones[0],
-            tones[1],
-            fs,
-            (600.0 * fs / tones[0]) as usize,
-            0.05,
-        );
-        let cfg = NotchCascadeConfig::<2>::new(fs, &[start, start], bw).unwrap();
-        let mut c = AdaptiveNotchCascade::new(cfg).unwrap();
-        run(&mut c, &x);
-        assert_one_section_per_tone(&freqs(&c), &tones, 0.01);
+        let n = (600.0 * fs / tones[0]) as usize;
+        let (_, f) = locked::<2>(fs, tones, &[start, start], bw, n);
+        assert_one_section_per_tone(&f, &tones, 0.01);
     }
 }
 

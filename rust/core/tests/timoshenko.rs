@@ -1,36 +1,23 @@
 //! Timoshenko segments on the vehicle (docs/theory.md §13): the exact modes against the
 //! quadrature of their own Ritz matrices, the Bernoulli–Euler limit, and the trends.
 use flexlv_core::stability::RitzMatrices;
-use flexlv_core::vehicle::{Joint, PointMass, Segment, Vehicle, VehicleRitz};
+use flexlv_core::vehicle::{PointMass, Segment, Vehicle, VehicleRitz};
+
+#[path = "common/paper.rs"]
+mod paper;
 
 fn seg(length: f64, ei: f64, m: f64, kga: f64, rho_i: f64) -> Segment {
     Segment {
-        length,
-        ei,
-        mass_per_length: m,
         shear_stiffness: kga,
         rotary_inertia: rho_i,
-    }
-}
-
-fn joint(kr: f64, ks: f64) -> Joint {
-    Joint {
-        kr,
-        ks,
-        cr: 0.0,
-        cs: 0.0,
+        ..Segment::bernoulli(length, ei, m)
     }
 }
 
 /// The paper's vehicle (L = 20 m) with shear stiffness κGA and rotary inertia ρI on both segments.
 fn paper(kga: f64, rho_i: f64, masses: &[PointMass]) -> Vehicle {
-    let (ei, m, l) = (8.1997e10, 1500.0, 20.0);
-    Vehicle::new(
-        &[seg(4.0, ei, m, kga, rho_i), seg(16.0, ei, m, kga, rho_i)],
-        &[joint(3000.0 * ei / l, 3000.0 * ei / l.powi(3))],
-        masses,
-    )
-    .unwrap()
+    let (ei, m) = (paper::EI, paper::M);
+    paper::jointed(4.0, 3000.0, 3000.0, |l| seg(l, ei, m, kga, rho_i), masses)
 }
 
 /// Shear parameter EI/(κGA·L²) = 0.01 and radius of gyration 0.1·L: a thick vehicle.

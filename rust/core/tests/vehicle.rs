@@ -3,34 +3,55 @@
 use flexlv_core::stability::{critical_force, CriticalOptions, Kind};
 use flexlv_core::vehicle::{Joint, PointMass, Segment, Vehicle, VehicleRitz};
 
+#[path = "common/paper.rs"]
+mod paper;
+use paper::springs as joint;
+
 fn seg(length: f64, ei: f64, m: f64) -> Segment {
-    Segment {
-        length,
-        ei,
-        mass_per_length: m,
-        shear_stiffness: f64::INFINITY,
-        rotary_inertia: 0.0,
-    }
+    Segment::bernoulli(length, ei, m)
 }
 
-fn joint(kr: f64, ks: f64) -> Joint {
-    Joint {
-        kr,
-        ks,
-        cr: 0.0,
-        cs: 0.0,
-    }
-}
-
-/// The paper's vehicle in SI: L1 = 4 m, L2 = 16 m, kr = 3000 EI/L, ks = 3000 EI/L³.
+/// The paper's vehicle in SI: L1 = l1·L, kr = `krb` EI/L, ks = `ksb` EI/L³.
 fn paper(l1: f64, krb: f64, ksb: f64) -> Vehicle {
-    let (ei, m, l) = (8.1997e10, 1500.0, 20.0);
-    Vehicle::new(
-        &[seg(l1 * l, ei, m), seg((1.0 - l1) * l, ei, m)],
-        &[joint(krb * ei / l, ksb * ei / l.powi(3))],
+    paper::jointed(
+        l1 * paper::L,
+        krb,
+        ksb,
+        |l| seg(l, paper::EI, paper::M),
         &[],
     )
-    .unwrap()
+}
+
+/// M, K0, G and F of `a` equal those of `b` to `tol` (relative to the larger diagonal entry,
+/// at least 1) once each mode i of `a` is multiplied by `sign[i]`; `context` ends the messages.
+fn assert_same_matrices(a: &VehicleRitz, b: &VehicleRitz, sign: &[f64], tol: f64, context: &str) {
+    let n = sign.len();
+    for i in 0..n {
+        for j in 0..n {
+            for (x, y, name) in [
+                (&a.m, &b.m, "M"),
+                (&a.k0, &b.k0, "K0"),
+                (&a.g, &b.g, "G"),
+                (&a.f, &b.f, "F"),
+            ] {
+                let scale = y[(i, i)].abs().max(y[(j, j)].abs()).max(1.0);
+                assert!(
+                    (sign[i] * sign[j] * x[(i, j)] - y[(i, j)]).abs() < tol * scale,
+                    "{name}[{i},{j}] {} vs {}{context}",
+                    x[(i, j)],
+                    y[(i, j)]
+                );
+            }
+        }
+    }
+}
+
+/// Every value of `r` within `tol` (relative) of the same entry of `want`.
+fn assert_near(r: &[f64], want: &[f64], tol: f64) {
+    assert_eq!(r.len(), want.len());
+    for (x, y) in r.iter().zip(want) {
+        assert!(rel(*x, *y) < tol, "{x} vs {y}");
+    }
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -66,24 +87,8 @@ fn the_si_vehicle_matches_the_non_dimensional_beam() {
                 dot.signum()
             })
             .collect();
-        for i in 0..8 {
-            for j in 0..8 {
-                for (a, c, name) in [
-                    (&mv.m, &mb.m, "M"),
-                    (&mv.k0, &mb.k0, "K0"),
-                    (&mv.g, &mb.g, "G"),
-                    (&mv.f, &mb.f, "F"),
-                ] {
-                    let scale = c[(i, i)].abs().max(c[(j, j)].abs()).max(1.0);
-                    assert!(
-                        (sgn[i] * sgn[j] * a[(i, j)] - c[(i, j)]).abs() < 1e-9 * scale,
-                        "{name}[{i},{j}] {} vs {} at ({l1},{kr},{ks})",
-                        a[(i, j)],
-                        c[(i, j)]
-                    );
-                }
-            }
-        }
+        let at = format!(" at ({l1},{kr},{ks})");
+        assert_same_matrices(&mv, &mb, &sgn, 1e-9, &at);
         let cv = v.critical_thrust(&mv, 4, None, 2000.0, 1e-12).unwrap();
         let opts = CriticalOptions {
             rel_tol: 1e-12,
@@ -122,20 +127,8 @@ fn equal_segments_with_a_rigid_joint_are_one_segment() {
         14.137165491257464,
     ];
     let (r1, r2) = (one.roots(4).unwrap(), two.roots(4).unwrap());
-    for k in 0..4 {
-        assert!(
-            rel(r1[k], uniform[k]) < 1e-13,
-            "{} vs {}",
-            r1[k],
-            uniform[k]
-        );
-        assert!(
-            rel(r2[k], uniform[k]) < 1e-13,
-            "{} vs {}",
-            r2[k],
-            uniform[k]
-        );
-    }
+    assert_near(&r1, &uniform, 1e-13);
+    assert_near(&r2, &uniform, 1e-13);
     // rigid in shear only, with a huge rotational spring: tends to the same
     let mixed = Vehicle::new(
         &[seg(5.0, ei, m), seg(7.0, ei, m)],
@@ -144,14 +137,7 @@ fn equal_segments_with_a_rigid_joint_are_one_segment() {
     )
     .unwrap();
     let r3 = mixed.roots(4).unwrap();
-    for k in 0..4 {
-        assert!(
-            rel(r3[k], uniform[k]) < 1e-10,
-            "{} vs {}",
-            r3[k],
-            uniform[k]
-        );
-    }
+    assert_near(&r3, &uniform, 1e-10);
 }
 
 fn random_vehicle(seed: u64) -> Vehicle {
@@ -316,26 +302,10 @@ fn short_segments_with_rigid_joints_are_one_segment() {
             assert!(rel(*x, *y) < 1e-12, "{x} vs {y}");
         }
         let rv = VehicleRitz::new(&v, 8).unwrap();
-        for i in 0..8 {
-            let s = (rv.modes.value(i, 0.0, 0) * r1.modes.value(i, 0.0, 0)).signum();
-            for j in 0..8 {
-                let sj = (rv.modes.value(j, 0.0, 0) * r1.modes.value(j, 0.0, 0)).signum();
-                for (a, b, name) in [
-                    (&rv.m, &r1.m, "M"),
-                    (&rv.k0, &r1.k0, "K0"),
-                    (&rv.g, &r1.g, "G"),
-                    (&rv.f, &r1.f, "F"),
-                ] {
-                    let scale = b[(i, i)].abs().max(b[(j, j)].abs()).max(1.0);
-                    assert!(
-                        (s * sj * a[(i, j)] - b[(i, j)]).abs() < 1e-12 * scale,
-                        "{name}[{i},{j}] {} vs {}",
-                        a[(i, j)],
-                        b[(i, j)]
-                    );
-                }
-            }
-        }
+        let sgn: Vec<f64> = (0..8)
+            .map(|i| (rv.modes.value(i, 0.0, 0) * r1.modes.value(i, 0.0, 0)).signum())
+            .collect();
+        assert_same_matrices(&rv, &r1, &sgn, 1e-12, "");
         let c = v.critical_thrust(&rv, 4, None, 2000.0, 1e-13).unwrap();
         assert_eq!(c.kind, c1.kind);
         assert!(

@@ -39,3 +39,20 @@ impl Measurement for ThreadCpuTime {
         self.wall.formatter()
     }
 }
+
+/// A criterion group `$name` running `$target` in thread CPU time ([`ThreadCpuTime`]).
+#[allow(unused_macros)]
+macro_rules! cpu_group {
+    ($name:ident, $target:ident) => {
+        criterion::criterion_group! {
+            name = $name;
+            config = criterion::Criterion::default()
+                .with_measurement(common::ThreadCpuTime {
+                    wall: criterion::measurement::WallTime,
+                });
+            targets = $target
+        }
+    };
+}
+#[allow(unused_imports)]
+pub(crate) use cpu_group;

@@ -42,7 +42,7 @@ mod rk4;
 pub use newmark::{Newmark, NewmarkParams};
 pub use rk4::Rk4;
 
-use crate::error::{CoreError, CoreResult};
+use crate::error::{check_range, CoreError, CoreResult};
 use nalgebra::{DMatrix, DVector};
 
 /// Largest number of modes accepted (the structural core goes to ~40; headroom for tests).
@@ -226,12 +226,16 @@ pub(crate) fn gemv_sub(a_cm: &[f64], x: &[f64], out: &mut [f64]) {
     }
 }
 
-fn square_from_row_major(name: &'static str, n: usize, a: &[f64]) -> CoreResult<DMatrix<f64>> {
-    if a.len() != n * n {
-        return Err(CoreError::InvalidInput {
-            name,
-            reason: "must hold n*n entries (row-major)",
-        });
+/// `a` when it holds `len` finite entries, otherwise the error naming `name` (`reason`: the
+/// expected length).
+fn finite_entries<'a>(
+    name: &'static str,
+    len: usize,
+    a: &'a [f64],
+    reason: &'static str,
+) -> CoreResult<&'a [f64]> {
+    if a.len() != len {
+        return Err(CoreError::InvalidInput { name, reason });
     }
     if a.iter().any(|x| !x.is_finite()) {
         return Err(CoreError::InvalidInput {
@@ -239,50 +243,33 @@ fn square_from_row_major(name: &'static str, n: usize, a: &[f64]) -> CoreResult<
             reason: "entries must be finite",
         });
     }
+    Ok(a)
+}
+
+fn square_from_row_major(name: &'static str, n: usize, a: &[f64]) -> CoreResult<DMatrix<f64>> {
+    let a = finite_entries(name, n * n, a, "must hold n*n entries (row-major)")?;
     Ok(DMatrix::from_row_slice(n, n, a))
 }
 
 fn vector_of(name: &'static str, n: usize, a: &[f64]) -> CoreResult<DVector<f64>> {
-    if a.len() != n {
-        return Err(CoreError::InvalidInput {
-            name,
-            reason: "must hold n entries (one per mode)",
-        });
-    }
-    if a.iter().any(|x| !x.is_finite()) {
-        return Err(CoreError::InvalidInput {
-            name,
-            reason: "entries must be finite",
-        });
-    }
+    let a = finite_entries(name, n, a, "must hold n entries (one per mode)")?;
     Ok(DVector::from_column_slice(a))
+}
+
+/// Check a time: finite.
+pub(crate) fn check_time(t: f64) -> CoreResult<f64> {
+    check_range("t", t, true, "a finite time")
 }
 
 /// Check a time step: finite and > 0.
 pub(crate) fn check_dt(dt: f64) -> CoreResult<f64> {
-    if dt.is_finite() && dt > 0.0 {
-        Ok(dt)
-    } else {
-        Err(CoreError::InvalidParameter {
-            name: "dt",
-            allowed: "0 < dt < inf",
-            value: dt,
-        })
-    }
+    check_range("dt", dt, dt > 0.0, "0 < dt < inf")
 }
 
 /// Check a force sample: finite.
 #[inline]
 pub(crate) fn check_force(f: f64) -> CoreResult<f64> {
-    if f.is_finite() {
-        Ok(f)
-    } else {
-        Err(CoreError::InvalidParameter {
-            name: "force",
-            allowed: "a finite value",
-            value: f,
-        })
-    }
+    check_range("force", f, true, "a finite value")
 }
 
 /// true when every entry of q and v is within the bound (false on NaN).

@@ -26,7 +26,9 @@
 //! tₙ (zero-order hold) is the aₙ of Fₙ, as in the recurrence. The default γ = ½, β = ¼ (average
 //! acceleration, the trapezoidal rule) is unconditionally stable and second-order accurate.
 
-use super::{check_dt, check_force, load_state, within_bound, Damping, ModalSystem, Stepper};
+use super::{
+    check_dt, check_force, check_time, load_state, within_bound, Damping, ModalSystem, Stepper,
+};
 use crate::error::{CoreError, CoreResult};
 use nalgebra::DVector;
 
@@ -223,13 +225,7 @@ impl Stepper for Newmark {
     }
 
     fn set_state(&mut self, t: f64, q: &[f64], qdot: &[f64], force: f64) -> CoreResult<()> {
-        if !t.is_finite() {
-            return Err(CoreError::InvalidParameter {
-                name: "t",
-                allowed: "a finite time",
-                value: t,
-            });
-        }
+        check_time(t)?;
         check_force(force)?;
         let n = self.dim();
         let (q_buf, v_buf) = self.next.split_at_mut(n);

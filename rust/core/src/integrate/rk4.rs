@@ -16,7 +16,7 @@
 //! first-order system (|h ω| < 2√2 on the imaginary axis); beyond it the run diverges, which is
 //! reported as [`crate::CoreError::Diverged`].
 
-use super::{check_dt, check_force, load_state, within_bound, ModalSystem, Stepper};
+use super::{check_dt, check_force, check_time, load_state, within_bound, ModalSystem, Stepper};
 use crate::error::{CoreError, CoreResult};
 
 /// RK4 stepper (see the module docs).
@@ -122,13 +122,7 @@ impl Stepper for Rk4 {
     }
 
     fn set_state(&mut self, t: f64, q: &[f64], qdot: &[f64], force: f64) -> CoreResult<()> {
-        if !t.is_finite() {
-            return Err(CoreError::InvalidParameter {
-                name: "t",
-                allowed: "a finite time",
-                value: t,
-            });
-        }
+        check_time(t)?;
         check_force(force)?;
         load_state(self.dim(), q, qdot, &mut self.q, &mut self.v)?;
         self.t0 = t;
@@ -159,24 +153,14 @@ impl Stepper for Rk4 {
             &self.acc,
             0.5 * h,
         );
-        // Stage 2: k₂ = (vt, acc(qt, vt, F½)).
-        self.sys
-            .acceleration(&self.qt, &self.vt, f_mid, &mut self.acc);
-        accumulate(&mut self.kq, &mut self.kv, &self.vt, &self.acc, 2.0);
-        // k₂ of q is the trial q̇ vt itself: qt = q + h/2·vt is formed before vt is overwritten
-        trial_in_place(
-            &mut self.qt,
-            &mut self.vt,
-            &self.q,
-            &self.v,
-            &self.acc,
-            0.5 * h,
-        );
-        // Stage 3: k₃ = (vt, acc(qt, vt, F½)).
-        self.sys
-            .acceleration(&self.qt, &self.vt, f_mid, &mut self.acc);
-        accumulate(&mut self.kq, &mut self.kv, &self.vt, &self.acc, 2.0);
-        trial_in_place(&mut self.qt, &mut self.vt, &self.q, &self.v, &self.acc, h);
+        // Stages 2 and 3: k₂, k₃ = (vt, acc(qt, vt, F½)), each followed by the next trial state
+        // (k of q is the trial q̇ vt itself: qt = q + s·vt is formed before vt is overwritten).
+        for s in [0.5 * h, h] {
+            self.sys
+                .acceleration(&self.qt, &self.vt, f_mid, &mut self.acc);
+            accumulate(&mut self.kq, &mut self.kv, &self.vt, &self.acc, 2.0);
+            trial_in_place(&mut self.qt, &mut self.vt, &self.q, &self.v, &self.acc, s);
+        }
         // Stage 4: k₄ = (vt, acc(qt, vt, F₁)); z += h/6 (k₁ + 2k₂ + 2k₃ + k₄).
         self.sys
             .acceleration(&self.qt, &self.vt, f_end, &mut self.acc);

@@ -428,12 +428,7 @@ impl AdaptiveNotch {
 
     /// Run [`update`](Self::update) over a block. Lengths must match.
     pub fn process_block(&mut self, input: &[f64], output: &mut [f64]) -> CoreResult<()> {
-        if input.len() != output.len() {
-            return Err(CoreError::InvalidInput {
-                name: "output",
-                reason: "output must have the same length as input",
-            });
-        }
+        super::check_block(input, output)?;
         // a local copy keeps the state in registers across the loop
         let mut me = *self;
         for (y, &x) in output.iter_mut().zip(input) {

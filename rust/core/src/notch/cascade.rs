@@ -287,12 +287,7 @@ impl<const N: usize> AdaptiveNotchCascade<N> {
 
     /// Run [`update`](Self::update) over a block. Lengths must match.
     pub fn process_block(&mut self, input: &[f64], output: &mut [f64]) -> CoreResult<()> {
-        if input.len() != output.len() {
-            return Err(CoreError::InvalidInput {
-                name: "output",
-                reason: "output must have the same length as input",
-            });
-        }
+        super::check_block(input, output)?;
         for (y, &x) in output.iter_mut().zip(input) {
             *y = self.update(x);
         }

@@ -216,12 +216,7 @@ impl NotchState {
         input: &[f64],
         output: &mut [f64],
     ) -> CoreResult<()> {
-        if input.len() != output.len() {
-            return Err(CoreError::InvalidInput {
-                name: "output",
-                reason: "output must have the same length as input",
-            });
-        }
+        super::check_block(input, output)?;
         // a local copy keeps the delay line in registers across the loop
         let mut s = *self;
         for (y, &x) in output.iter_mut().zip(input) {

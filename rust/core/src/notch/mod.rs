@@ -52,3 +52,15 @@ pub use cascade::{
 };
 pub use fixed::{alpha_from_frequency, beta_from_bandwidth, NotchCoefficients, NotchState};
 pub use fixed::{ALPHA_MARGIN, ALPHA_MAX, INPUT_LIMIT, STATE_LIMIT};
+
+/// A block's output buffer: as long as its input.
+fn check_block(input: &[f64], output: &[f64]) -> crate::CoreResult<()> {
+    if input.len() == output.len() {
+        Ok(())
+    } else {
+        Err(crate::CoreError::InvalidInput {
+            name: "output",
+            reason: "output must have the same length as input",
+        })
+    }
+}

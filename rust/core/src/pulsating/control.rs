@@ -36,13 +36,7 @@ impl DirectionControl {
     /// # Errors
     /// [`CoreError::InvalidParameter`] naming `gain` or `sensor_x`.
     pub fn new(gain: f64, sensor: f64) -> CoreResult<Self> {
-        check_closed(
-            "gain",
-            gain,
-            -MAX_GAIN,
-            MAX_GAIN,
-            "finite, -100 <= gain <= 100",
-        )?;
+        check_gain(gain)?;
         check_closed("sensor_x", sensor, 0.0, 1.0, "0 <= sensor_x <= 1 (x/L)")?;
         Ok(Self { gain, sensor })
     }
@@ -62,6 +56,17 @@ fn controlled_matrix(f: &Mat<f64>, gain: f64, tip: &[f64], slope: &[f64]) -> Mat
     Mat::from_fn(f.nrows(), f.ncols(), |i, j| {
         f[(i, j)] - gain * tip[i] * slope[j]
     })
+}
+
+/// A gain: finite, |g| ≤ [`MAX_GAIN`].
+fn check_gain(gain: f64) -> CoreResult<f64> {
+    check_closed(
+        "gain",
+        gain,
+        -MAX_GAIN,
+        MAX_GAIN,
+        "finite, -100 <= gain <= 100",
+    )
 }
 
 fn check_vectors(n: usize, tip: &[f64], slope: &[f64]) -> CoreResult<()> {
@@ -84,13 +89,7 @@ impl<'a, R: RitzMatrices + ?Sized> ControlledFollower<'a, R> {
     /// [`CoreError::InvalidInput`] if `tip` or `slope` is not one finite value per mode;
     /// [`CoreError::InvalidParameter`] for a gain out of range.
     pub fn new(inner: &'a R, gain: f64, tip: &[f64], slope: &[f64]) -> CoreResult<Self> {
-        check_closed(
-            "gain",
-            gain,
-            -MAX_GAIN,
-            MAX_GAIN,
-            "finite, -100 <= gain <= 100",
-        )?;
+        check_gain(gain)?;
         check_vectors(inner.n(), tip, slope)?;
         Ok(Self {
             inner,

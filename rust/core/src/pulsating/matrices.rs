@@ -85,18 +85,7 @@ impl RitzMatrices for GivenMatrices {
     fn n(&self) -> usize {
         self.omega.len()
     }
-    fn mass_matrix(&self) -> &Mat<f64> {
-        &self.m
-    }
-    fn elastic_stiffness(&self) -> &Mat<f64> {
-        &self.k0
-    }
-    fn geometric_stiffness(&self) -> &Mat<f64> {
-        &self.g
-    }
-    fn follower_matrix(&self) -> &Mat<f64> {
-        &self.f
-    }
+    crate::vehicle::ritz::matrix_accessors!();
     /// The given damping matrix (the ratios are in it already).
     fn damping_matrix(&self, _zeta: &[f64]) -> Mat<f64> {
         self.c.clone()

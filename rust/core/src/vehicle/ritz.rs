@@ -190,22 +190,31 @@ impl VehicleRitz {
     }
 }
 
+/// The four matrix accessors of [`RitzMatrices`] for a model that keeps M, K0, G and F as its
+/// fields `m`, `k0`, `g`, `f` (the vehicle's Ritz model and the given matrices).
+macro_rules! matrix_accessors {
+    () => {
+        fn mass_matrix(&self) -> &faer::Mat<f64> {
+            &self.m
+        }
+        fn elastic_stiffness(&self) -> &faer::Mat<f64> {
+            &self.k0
+        }
+        fn geometric_stiffness(&self) -> &faer::Mat<f64> {
+            &self.g
+        }
+        fn follower_matrix(&self) -> &faer::Mat<f64> {
+            &self.f
+        }
+    };
+}
+pub(crate) use matrix_accessors;
+
 impl RitzMatrices for VehicleRitz {
     fn n(&self) -> usize {
         self.modes.len()
     }
-    fn mass_matrix(&self) -> &Mat<f64> {
-        &self.m
-    }
-    fn elastic_stiffness(&self) -> &Mat<f64> {
-        &self.k0
-    }
-    fn geometric_stiffness(&self) -> &Mat<f64> {
-        &self.g
-    }
-    fn follower_matrix(&self) -> &Mat<f64> {
-        &self.f
-    }
+    matrix_accessors!();
     /// C = diag(2ζᵢω̄ᵢ) + Cj (the joint dashpots).
     fn damping_matrix(&self, zeta: &[f64]) -> Mat<f64> {
         let n = self.modes.len();
