@@ -25,7 +25,7 @@ def field_classes() -> dict[str, list[tuple[str, str]]]:
     for name in sorted(dir(_core)):
         cls = getattr(_core, name)
         if isinstance(cls, type) and "_fields" in vars(cls):
-            out[name] = [(str(f), str(t)) for f, t in cls._fields]
+            out[name] = [(str(f), str(t)) for f, t in vars(cls)["_fields"]]
     return out
 
 
@@ -71,7 +71,8 @@ def written(text: str, fields: dict[str, list[tuple[str, str]]]) -> str:
             raise SystemExit(f"{node.name}: no property in the stub to replace")
         for k, p in enumerate(props):
             first = min(d.lineno for d in p.decorator_list) - 1
-            edits.append((first, p.end_lineno - 1, block if k == 0 else ""))
+            last = p.end_lineno if p.end_lineno is not None else p.lineno
+            edits.append((first, last - 1, block if k == 0 else ""))
     for first, last, new in sorted(edits, reverse=True):
         lines[first : last + 1] = [new]
     return "".join(lines)
