@@ -510,13 +510,13 @@ fn channel_chains_and_the_cascade_in_the_loop() {
     let mut lp = ClosedLoop::new(c, &airframe).unwrap();
     assert_eq!(lp.sections(), 2);
     lp.step(0.0035);
-    let before = ALLOCS.with(|c| c.get());
+    let before = allocations();
     let mut acc = 0.0;
     for _ in 0..2000 {
         let s = lp.step(0.0035);
         acc += s.delta + s.notch_frequencies[1];
     }
-    assert_eq!(ALLOCS.with(|c| c.get()), before);
+    assert_eq!(allocations(), before);
     assert!(acc.is_finite());
     // a roll-off both shared and per channel is refused
     let both = LoopConfig {

@@ -937,6 +937,7 @@ mod tests {
             delay_samples: 1,
             divergence_bound: 0.1,
             rate_substeps: 16,
+            channels: None,
         };
         let af = Airframe::paper(&rigid, cfg.force_per_rad, Some(&e)).unwrap();
         (cfg, af)
