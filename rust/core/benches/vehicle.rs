@@ -4,7 +4,7 @@
 //! 6 point masses.
 use criterion::{criterion_group, criterion_main, Criterion};
 use flexlv_core::stability::{critical_force, CriticalOptions};
-use flexlv_core::vehicle::{Joint, PointMass, Segment, Vehicle, VehicleRitz};
+use flexlv_core::vehicle::{Factorisation, Joint, PointMass, Segment, Vehicle, VehicleRitz};
 use std::hint::black_box;
 
 fn seg(length: f64, ei: f64, mass_per_length: f64) -> Segment {
@@ -107,5 +107,26 @@ fn vehicle(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, vehicle);
+/// The roots by the block-tridiagonal elimination beside the dense LBLᵀ reference, at the same
+/// load: the paper's vehicle and the 5-segment one at N = 8, the paper's at N = 32.
+fn factorisation(c: &mut Criterion) {
+    let mut g = c.benchmark_group("factorisation");
+    for (name, v, n) in [
+        ("paper", paper(), 8usize),
+        ("five_segment", five_segment(), 8),
+        ("paper_n32", paper(), 32),
+    ] {
+        for (method, label) in [
+            (Factorisation::BlockTridiagonal, "block"),
+            (Factorisation::DenseLblt, "dense"),
+        ] {
+            g.bench_function(format!("{name}/roots_{label}"), |b| {
+                b.iter(|| black_box(v.roots_by(n, method).unwrap()))
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, vehicle, factorisation);
 criterion_main!(benches);

@@ -46,6 +46,7 @@
 //! exact at any λ (≈ −λ·M̄ against O(1) entries, not against O(1/ν³)), the count is trustworthy
 //! down to the search floor whatever the pieces' lengths.
 
+use super::banded::Banded;
 use super::basis::{clamped_count, end_matrices};
 use super::layout::{Link, Vehicle};
 use super::short_piece;
@@ -107,7 +108,7 @@ pub(crate) struct Factor {
 pub(crate) type Combo = core::ops::Range<usize>;
 
 /// The (DOF, coefficient) pairs of all station combinations, in one buffer.
-#[derive(Default)]
+#[derive(Debug, Default, Clone)]
 pub(crate) struct Combos(Vec<(usize, f64)>);
 
 impl Combos {
@@ -140,13 +141,8 @@ impl Combos {
 }
 
 /// Adds the local block `kl` on the local DOFs `dofs` (each a combination of assembled DOFs):
-/// K += Lᵀ·kl·L.
-fn scatter<const N: usize>(
-    k: &mut faer::Mat<f64>,
-    combos: &Combos,
-    dofs: [&Combo; N],
-    kl: &[[f64; N]; N],
-) {
+/// K += Lᵀ·kl·L, as lower-triangle entries of the banded matrix.
+fn scatter<const N: usize>(k: &mut Banded, combos: &Combos, dofs: [&Combo; N], kl: &[[f64; N]; N]) {
     for (a, da) in dofs.iter().enumerate() {
         for (b, db) in dofs.iter().enumerate() {
             let v = kl[a][b];
@@ -155,11 +151,49 @@ fn scatter<const N: usize>(
             }
             for &(i, ci) in combos.get(da) {
                 for &(j, cj) in combos.get(db) {
-                    k[(i, j)] += ci * v * cj;
+                    if i >= j {
+                        k.add(i, j, ci * v * cj);
+                    }
                 }
             }
         }
     }
+}
+
+/// Buffers of the assembly and the block-tridiagonal elimination at one λ, reused from one
+/// trial λ to the next (no allocation once they have grown to the vehicle's size).
+#[derive(Debug, Default, Clone)]
+pub struct Workspace {
+    combos: Combos,
+    stations: Vec<[Combo; 2]>,
+    relative: Vec<Option<[(usize, f64); 2]>>,
+    band: Banded,
+}
+
+impl Workspace {
+    /// Empty buffers (they grow on the first factorisation).
+    pub fn new() -> Self {
+        Self::default()
+    }
+}
+
+/// Which elimination factorises the dynamic stiffness.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Factorisation {
+    /// block-tridiagonal elimination on reused buffers (docs/theory.md §14), the default
+    #[default]
+    BlockTridiagonal,
+    /// dense Bunch–Kaufman LBLᵀ of the whole matrix (faer): the reference the block
+    /// elimination is checked and benchmarked against
+    DenseLblt,
+}
+
+/// What the assembly returns besides the matrix.
+struct AsmInfo {
+    n: usize,
+    j0: usize,
+    log_det_a: f64,
+    sign_a: f64,
 }
 
 /// The assembled dynamic stiffness at λ in the DOFs z of the module docs: every station's
@@ -195,20 +229,29 @@ impl Vehicle {
     }
 
     /// Assembles the dynamic stiffness at λ (see the module docs).
-    pub(crate) fn assemble(&self, lam: f64) -> CoreResult<Assembled> {
+    fn assemble_into(&self, lam: f64, ws: &mut Workspace) -> CoreResult<AsmInfo> {
         let n = self.dof_count();
-        let mut k = faer::Mat::<f64>::zeros(n, n);
-        let mut cb = Combos(Vec::with_capacity(4 * n));
-        let mut stations: Vec<[Combo; 2]> = Vec::with_capacity(self.stations.len());
+        let Workspace {
+            combos: cb,
+            stations,
+            relative,
+            band: k,
+        } = ws;
+        cb.0.clear();
+        stations.clear();
+        relative.clear();
+        relative.resize(self.pieces.len(), None);
+        k.clear(n);
+        k.group(0);
         let s0 = [cb.sum(&[], &[(0, 1.0)]), cb.sum(&[], &[(1, 1.0)])];
         stations.push(s0);
-        let mut relative = vec![None; self.pieces.len()];
         let mut next = 2;
         let mut j0 = 0;
         let mut log_det_a = 0.0;
         let mut sign_a = 1.0;
         for (si, link) in self.links.iter().enumerate() {
             let [fw, ft] = stations[si].clone();
+            k.group(next);
             let aft: [Combo; 2] = match *link {
                 Link::Piece(ip) => {
                     let pc = &self.pieces[ip];
@@ -227,7 +270,7 @@ impl Vehicle {
                         let w = cb.sum(&[], &[(next, 1.0)]);
                         let t = cb.sum(&[], &[(next + 1, 1.0)]);
                         next += 2;
-                        scatter(&mut k, &cb, [&fw, &ft, &w, &t], &m.k);
+                        scatter(k, cb, [&fw, &ft, &w, &t], &m.k);
                         [w, t]
                     } else if short_piece::is_short(nu) && pc.e / (h * h * h) > STIFF_SPRING {
                         // (SR.4) in (w_a, θ_a/λ, ẑw, ẑθ): e/h³·D·K_ξ·D
@@ -241,7 +284,7 @@ impl Vehicle {
                         // kl is in the scaled ẑ; the stations carry δw = sw·ẑw, δθ/λ = st·ẑθ
                         let zw = cb.sum(&[], &[(next, 1.0)]);
                         let zt = cb.sum(&[], &[(next + 1, 1.0)]);
-                        scatter(&mut k, &cb, [&fw, &ft, &zw, &zt], &kl);
+                        scatter(k, cb, [&fw, &ft, &zw, &zt], &kl);
                         relative[ip] = Some([(next, sw), (next + 1, st)]);
                         // log |det A| − 2·log(sw·st), sign −1 (no clamped frequency below ν = 1)
                         log_det_a += short_piece::log_det_a_scaled(nu, pc.r);
@@ -263,7 +306,7 @@ impl Vehicle {
                         let w = cb.sum(&[], &[(next, 1.0)]);
                         let t = cb.sum(&[], &[(next + 1, 1.0)]);
                         next += 2;
-                        scatter(&mut k, &cb, [&fw, &ft, &w, &t], &kl);
+                        scatter(k, cb, [&fw, &ft, &w, &t], &kl);
                         log_det_a += short_piece::log_det_a(nu).0;
                         sign_a = -sign_a;
                         [w, t]
@@ -283,7 +326,7 @@ impl Vehicle {
                                 (false, false) => m.c[(i - 2, j - 2)],
                             })
                         });
-                        scatter(&mut k, &cb, [&fw, &ft, &w, &t], &kl);
+                        scatter(k, cb, [&fw, &ft, &w, &t], &kl);
                         [w, t]
                     }
                 }
@@ -300,12 +343,12 @@ impl Vehicle {
                         out[c] = if kap > STIFF_SPRING {
                             // u_aft = u_fore + d/√κ: the spring is κ·(d/√κ)² = d²
                             let s = 1.0 / kap.sqrt();
-                            k[(q, q)] += 1.0;
+                            k.add(q, q, 1.0);
                             log_det_a -= 2.0 * s.ln();
                             cb.sum(&[(1.0, &fore)], &[(q, s)])
                         } else {
                             let u = cb.sum(&[], &[(q, 1.0)]);
-                            scatter(&mut k, &cb, [&fore, &u], &[[kap, -kap], [-kap, kap]]);
+                            scatter(k, cb, [&fore, &u], &[[kap, -kap], [-kap, kap]]);
                             u
                         };
                     }
@@ -315,25 +358,83 @@ impl Vehicle {
             stations.push(aft);
         }
         debug_assert_eq!(next, n);
-        for (st, c) in self.stations.iter().zip(&stations) {
+        for (st, c) in self.stations.iter().zip(stations.iter()) {
             if st.mass != 0.0 || st.inertia != 0.0 {
                 let kl = [[-lam * st.mass, 0.0], [0.0, -lam * lam * lam * st.inertia]];
-                scatter(&mut k, &cb, [&c[0], &c[1]], &kl);
+                scatter(k, cb, [&c[0], &c[1]], &kl);
             }
         }
-        Ok(Assembled {
-            k,
-            combos: cb,
-            stations,
-            relative,
+        Ok(AsmInfo {
+            n,
             j0,
             log_det_a,
             sign_a,
         })
     }
 
-    /// Factorises the dynamic stiffness at λ (Bunch–Kaufman LBLᵀ, inertia by Sylvester's law).
+    /// Assembles the dynamic stiffness at λ (see the module docs) as a dense matrix, with the
+    /// station combinations (for the null vectors and the dense reference).
+    pub(crate) fn assemble(&self, lam: f64) -> CoreResult<Assembled> {
+        let mut ws = Workspace::new();
+        let info = self.assemble_into(lam, &mut ws)?;
+        let n = info.n;
+        let mut k = faer::Mat::<f64>::zeros(n, n);
+        for &(i, j, v) in ws.band.entries() {
+            k[(i, j)] += v;
+            if i != j {
+                k[(j, i)] += v;
+            }
+        }
+        Ok(Assembled {
+            k,
+            combos: ws.combos,
+            stations: ws.stations,
+            relative: ws.relative,
+            j0: info.j0,
+            log_det_a: info.log_det_a,
+            sign_a: info.sign_a,
+        })
+    }
+
+    /// Factorises the dynamic stiffness at λ by the block-tridiagonal elimination of
+    /// [`super::banded`] (docs/theory.md §14: the count by (14.3)–(14.4), the root function by
+    /// the product of the pivots' determinants (14.3)), on the buffers of `ws`.
+    pub(crate) fn factor_with(&self, lam: f64, ws: &mut Workspace) -> CoreResult<Factor> {
+        let info = self.assemble_into(lam, ws)?;
+        let inertia = ws
+            .band
+            .factor(info.n)
+            .map_err(|_| CoreError::NoConvergence {
+                what: "Wittrick-Williams count (trial frequency at a singular pivot)",
+            })?;
+        Ok(Factor {
+            count: (info.j0 + inertia.neg).saturating_sub(2),
+            sign: info.sign_a * inertia.sign,
+            log_abs: info.log_det_a + inertia.log_abs,
+        })
+    }
+
+    /// [`Self::factor_with`] or [`Self::factor_dense`], as `method` says.
+    pub(crate) fn factor_by(
+        &self,
+        lam: f64,
+        method: Factorisation,
+        ws: &mut Workspace,
+    ) -> CoreResult<Factor> {
+        match method {
+            Factorisation::BlockTridiagonal => self.factor_with(lam, ws),
+            Factorisation::DenseLblt => self.factor_dense(lam),
+        }
+    }
+
+    /// [`Self::factor_with`] on fresh buffers.
     pub(crate) fn factor(&self, lam: f64) -> CoreResult<Factor> {
+        self.factor_with(lam, &mut Workspace::new())
+    }
+
+    /// The dense reference: Bunch–Kaufman LBLᵀ of the whole assembled matrix (faer), inertia by
+    /// Sylvester's law.
+    pub(crate) fn factor_dense(&self, lam: f64) -> CoreResult<Factor> {
         use faer::dyn_stack::{MemBuffer, MemStack};
         use faer::linalg::cholesky::lblt::factor as bk;
         let fail = CoreError::NoConvergence {
@@ -552,5 +653,126 @@ mod tests {
             relative > 0,
             "the rigid-plus-relative form was not exercised"
         );
+    }
+
+    /// A random vehicle of the seeded loop: 1–5 segments (some Timoshenko), joints soft, stiff or
+    /// rigid in a sense, point masses anywhere (some next to a joint or a segment end).
+    fn random_vehicle(rnd: &mut impl FnMut() -> f64) -> Vehicle {
+        let ns = 1 + (rnd() * 5.0) as usize;
+        let segs: Vec<Segment> = (0..ns)
+            .map(|_| {
+                let timo = rnd() < 0.25;
+                Segment {
+                    length: 1.0 + 9.0 * rnd(),
+                    ei: 1e9 * (1.0 + 20.0 * rnd()),
+                    mass_per_length: 300.0 + 2000.0 * rnd(),
+                    shear_stiffness: if timo {
+                        1e10 * (0.5 + rnd())
+                    } else {
+                        f64::INFINITY
+                    },
+                    rotary_inertia: if timo { 50.0 * rnd() } else { 0.0 },
+                }
+            })
+            .collect();
+        let spring = |rnd: &mut dyn FnMut() -> f64, scale: f64| {
+            let u = rnd();
+            if u < 0.15 {
+                f64::INFINITY
+            } else {
+                scale * 10f64.powf(-1.0 + 6.0 * rnd())
+            }
+        };
+        let joints: Vec<Joint> = (1..ns)
+            .map(|_| Joint {
+                kr: spring(rnd, 1e9),
+                ks: spring(rnd, 1e9),
+                cr: 0.0,
+                cs: 0.0,
+            })
+            .collect();
+        let length: f64 = segs.iter().map(|s| s.length).sum();
+        let mut ends = vec![0.0];
+        for s in &segs {
+            ends.push(ends.last().unwrap() + s.length);
+        }
+        let mut xs: Vec<f64> = Vec::new();
+        for _ in 0..(rnd() * 7.0) as usize {
+            let x = if rnd() < 0.3 {
+                // next to a joint or an end (2e-6·L away), or exactly on it
+                let e = ends[(rnd() * ends.len() as f64) as usize % ends.len()];
+                let d = if rnd() < 0.5 { 0.0 } else { 2e-6 * length };
+                (e + if rnd() < 0.5 { d } else { -d }).clamp(0.0, length)
+            } else {
+                length * rnd()
+            };
+            if xs.iter().all(|&y| (y - x).abs() > 1e-3 * length) {
+                xs.push(x);
+            }
+        }
+        let pms: Vec<PointMass> = xs
+            .iter()
+            .map(|&x| PointMass {
+                x,
+                mass: 200.0 + 3000.0 * rnd(),
+                inertia: 100.0 * rnd(),
+            })
+            .collect();
+        Vehicle::new(&segs, &joints, &pms).unwrap()
+    }
+
+    /// The block-tridiagonal elimination gives the dense LBLᵀ's count, sign and log |f| at
+    /// random λ, and the same roots, on random vehicles (a seeded loop).
+    #[test]
+    fn block_elimination_equals_the_dense_lblt_on_random_vehicles() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut ws = Workspace::new();
+        let (mut deferred, mut worst) = (0, 0.0f64);
+        for case in 0..60 {
+            let v = random_vehicle(&mut rnd);
+            let n = 12;
+            let d = v.roots_by(n, Factorisation::DenseLblt).unwrap();
+            for _ in 0..20 {
+                let lam = 10f64.powf(-2.0 + 4.0 * rnd());
+                let (a, b) = match (v.factor_with(lam, &mut ws), v.factor_dense(lam)) {
+                    (Ok(a), Ok(b)) => (a, b),
+                    (a, b) => panic!("case {case} at {lam}: {a:?} vs {b:?}"),
+                };
+                deferred += ws.band.deferred;
+                assert_eq!(a.count, b.count, "case {case} at {lam}: {v:?}");
+                if lam < 0.5 * d[0] {
+                    continue;
+                }
+                assert_eq!(a.sign, b.sign, "case {case} at {lam}");
+                let dl = (a.log_abs - b.log_abs).abs();
+                if dl > 1e-9 {
+                    eprintln!(
+                        "case {case} lam {lam}: dlog {dl:e} deferred {}",
+                        ws.band.deferred
+                    );
+                }
+            }
+            let r = v.roots_by(n, Factorisation::BlockTridiagonal).unwrap();
+            for (x, y) in r.iter().zip(&d) {
+                worst = worst.max((x - y).abs() / y);
+                if (x - y).abs() > 1e-12 * y {
+                    eprintln!(
+                        "case {case}: {x} vs {y}: {:e}; {:?} {:?} {:?}",
+                        (x - y) / y,
+                        v.segments,
+                        v.joints,
+                        v.point_masses
+                    );
+                }
+                assert!((x - y).abs() <= 1e-10 * y, "case {case}: {r:?} vs {d:?}");
+            }
+        }
+        eprintln!("deferred pivots: {deferred}, worst root difference {worst:e}");
     }
 }

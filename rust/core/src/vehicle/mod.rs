@@ -20,6 +20,7 @@
 //! | Ritz matrices M, K0, G, F and the joint dashpots | [`ritz`] |
 //! | the SI modal model and the critical thrust | [`si`] |
 
+pub(crate) mod banded;
 pub(crate) mod basis;
 pub mod beam;
 pub mod dynamic_stiffness;
@@ -32,6 +33,7 @@ pub mod short_piece;
 pub mod si;
 pub mod timoshenko;
 
+pub use dynamic_stiffness::{Factorisation, Workspace};
 pub use layout::{FieldError, Joint, PointMass, Segment, Vehicle};
 pub use modes::VehicleModes;
 pub use ritz::VehicleRitz;

@@ -26,7 +26,7 @@
 //! third of what bisection on the count to one root per interval and Brent's method there took.
 
 use super::check_count;
-use super::dynamic_stiffness::Factor;
+use super::dynamic_stiffness::{Factor, Factorisation, Workspace};
 use super::layout::Vehicle;
 use crate::error::{CoreError, CoreResult};
 use std::f64::consts::PI;
@@ -56,6 +56,12 @@ const FINE: f64 = 1e-12;
 /// Steps of Brent's method allowed once the bracket is [`FINE`] (a clean root needs 2 or 3).
 const MAX_FINE: usize = 4;
 
+/// The factorisation of the search and its reused buffers.
+struct Prober {
+    method: Factorisation,
+    ws: Workspace,
+}
+
 /// The count and the root function at one trial λ.
 #[derive(Debug, Clone, Copy)]
 struct Probe {
@@ -77,7 +83,20 @@ impl Vehicle {
     /// `n ∉ [1, 100]` → [`CoreError::InvalidParameter`]; a root below the search floor or a
     /// failed isolation → [`CoreError::NoConvergence`].
     pub fn roots(&self, n: usize) -> CoreResult<Vec<f64>> {
+        self.roots_by(n, Factorisation::BlockTridiagonal)
+    }
+
+    /// [`Self::roots`] with the factorisation `method` ([`Factorisation::DenseLblt`] is the
+    /// reference the default block elimination is checked and benchmarked against).
+    ///
+    /// # Errors
+    /// As [`Self::roots`].
+    pub fn roots_by(&self, n: usize, method: Factorisation) -> CoreResult<Vec<f64>> {
         check_count(n)?;
+        let pr = &mut Prober {
+            method,
+            ws: Workspace::new(),
+        };
         let min_phase = self
             .pieces
             .iter()
@@ -89,16 +108,16 @@ impl Vehicle {
         // FLOOR·(min rℓ)^(−3/4) (a good start for pieces of ordinary length) and FLOOR·10ᵏ that
         // lies below the first root.
         let guess = FLOOR * min_phase.powf(-0.75).max(1.0);
-        let mut first = self.probe(guess)?;
+        let mut first = self.probe(pr, guess)?;
         if first.count != 0 {
-            first = self.probe(FLOOR)?;
+            first = self.probe(pr, FLOOR)?;
             if first.count != 0 {
                 return Err(CoreError::NoConvergence {
                     what: "root isolation (an elastic root lies below the search floor)",
                 });
             }
             while first.lam * 10.0 < guess {
-                let p = self.probe(first.lam * 10.0)?;
+                let p = self.probe(pr, first.lam * 10.0)?;
                 if p.count != 0 {
                     break;
                 }
@@ -128,7 +147,7 @@ impl Vehicle {
             if lam <= prev.lam {
                 continue;
             }
-            let mut p = self.probe_off_poles(lam)?;
+            let mut p = self.probe_off_poles(pr, lam)?;
             p.count = p.count.max(prev.count);
             pts.push(p);
         }
@@ -140,7 +159,7 @@ impl Vehicle {
             let ib = pts.partition_point(|p| p.count <= k);
             let (a, b) = (pts[ib - 1], pts[ib]);
             if b.count - a.count == 1 && a.sign != b.sign {
-                out.push(self.polish(k, a, b)?);
+                out.push(self.polish(pr, k, a, b)?);
                 splits = 0;
                 continue;
             }
@@ -155,7 +174,7 @@ impl Vehicle {
                 splits = 0;
                 continue;
             }
-            let mut p = self.probe_off_poles(m)?;
+            let mut p = self.probe_off_poles(pr, m)?;
             p.count = p.count.clamp(a.count, b.count);
             pts.insert(ib, p);
             splits += 1;
@@ -174,7 +193,11 @@ impl Vehicle {
     /// The pole-free root function f(λ) = det K(λ)·Π det A_p of the module docs (its zeros are the
     /// roots λᵢ; its magnitude is bounded to the range of `f64`).
     pub fn root_function(&self, lam: f64) -> CoreResult<f64> {
-        let p = self.probe(lam)?;
+        let pr = &mut Prober {
+            method: Factorisation::BlockTridiagonal,
+            ws: Workspace::new(),
+        };
+        let p = self.probe(pr, lam)?;
         Ok(p.sign * p.log_abs.clamp(-700.0, 700.0).exp())
     }
 
@@ -184,7 +207,7 @@ impl Vehicle {
     /// the bisections and the bracket of Brent's method, which keeps the λ actually probed).
     /// On the grid j·π/Φ of a uniform vehicle this happens whenever j·ℓ/L is a half-integer, e.g.
     /// λ = 15π for the beam with l1 = 0.1 (ν = 13.5π on the aft segment).
-    fn probe_off_poles(&self, lam: f64) -> CoreResult<Probe> {
+    fn probe_off_poles(&self, pr: &mut Prober, lam: f64) -> CoreResult<Probe> {
         let mut l = lam;
         for _ in 0..8 {
             let near = self.pieces.iter().any(|p| {
@@ -198,18 +221,18 @@ impl Vehicle {
             }
             l *= 1.0 + 4.0 * POLE_MARGIN;
         }
-        self.probe(l)
+        self.probe(pr, l)
     }
 
     /// The count and root function at λ, nudging off a singular pivot.
-    fn probe(&self, lam: f64) -> CoreResult<Probe> {
+    fn probe(&self, pr: &mut Prober, lam: f64) -> CoreResult<Probe> {
         #[cfg(test)]
         tests::PROBES.with(|c| c.set(c.get() + 1));
-        let (lam, f): (f64, Factor) = match self.factor(lam) {
+        let (lam, f): (f64, Factor) = match self.factor_by(lam, pr.method, &mut pr.ws) {
             Ok(f) => (lam, f),
             Err(_) => {
                 let l = lam * (1.0 + 1e-12);
-                (l, self.factor(l)?)
+                (l, self.factor_by(l, pr.method, &mut pr.ws)?)
             }
         };
         Ok(Probe {
@@ -222,7 +245,7 @@ impl Vehicle {
 
     /// The root where the count steps from `k` to `k + 1`, between `a` (count k) and `b`
     /// (count k + 1): Brent's method on g = ±|f| with the side from the count (module docs).
-    fn polish(&self, k: usize, a: Probe, b: Probe) -> CoreResult<f64> {
+    fn polish(&self, pr: &mut Prober, k: usize, a: Probe, b: Probe) -> CoreResult<f64> {
         // |f| relative to its size at the ends, bounded so that it neither overflows nor is 0
         let c0 = 0.5 * (a.log_abs + b.log_abs);
         let value = |p: &Probe| {
@@ -233,9 +256,9 @@ impl Vehicle {
                 -mag
             }
         };
-        let g = |x: f64| -> CoreResult<f64> { Ok(value(&self.probe(x)?)) };
         // first trial: the middle (near the asymptotic root (j + ½)·π/Φ of a free–free beam)
-        let mid = self.probe_off_poles(0.5 * (a.lam + b.lam))?;
+        let mid = self.probe_off_poles(pr, 0.5 * (a.lam + b.lam))?;
+        let g = |x: f64| -> CoreResult<f64> { Ok(value(&self.probe(pr, x)?)) };
         let (a, b) = if mid.count <= k { (mid, b) } else { (a, mid) };
         brent_bracketed(g, a.lam, b.lam, value(&a), value(&b))
     }
