@@ -29,15 +29,21 @@
 //! The congruence keeps the inertia (the count) and multiplies det by Π scale², which the root
 //! function divides out, so it is the same function of λ whichever form a piece takes.
 //!
-//! The assembled matrix is factorised by Bunch–Kaufman LBLᵀ (dense, n = 2 per station); by
-//! Sylvester's law its number of negative eigenvalues is Σ neg(Dₛ) over the pivots, and the
-//! Wittrick–Williams count of the elastic natural frequencies below λ is
+//! The assembled matrix (lower-triangle entries, in groups of DOFs nose to tail) is eliminated
+//! block by block along the vehicle on the reused buffers of a [`Workspace`]
+//! ([`super::banded`], docs/theory.md §14: blocks (14.1), Schur complements (14.2), pivots
+//! (14.4), singular pivot blocks carried (14.5)); by Sylvester's law (14.3) its number of
+//! negative eigenvalues is Σ neg(Dₛ) over the pivots, and the Wittrick–Williams count of the
+//! elastic natural frequencies below λ is
 //!
 //! ```text
 //! J(λ) = Σ_pieces J0(β·ℓ) + Σ_s neg(Dₛ) − 2        (the two rigid-body modes at λ = 0)
 //! ```
 //!
 //! with J0 the clamped–clamped count of a uniform member (0 on a short piece, ν < 4.73).
+//!
+//! The dense Bunch–Kaufman LBLᵀ of the whole matrix ([`Factorisation::DenseLblt`]) is kept as
+//! the reference the block elimination is tested and benchmarked against.
 //!
 //! The root function is det(K)·Π det(A_p): det(K) = Π det(Dₛ) has poles at the clamped
 //! frequencies of the pieces, which the factors det(A_p) cancel (on a short piece det A_p =
@@ -721,8 +727,13 @@ mod tests {
         Vehicle::new(&segs, &joints, &pms).unwrap()
     }
 
-    /// The block-tridiagonal elimination gives the dense LBLᵀ's count, sign and log |f| at
-    /// random λ, and the same roots, on random vehicles (a seeded loop).
+    /// The block-tridiagonal elimination gives the dense LBLᵀ's count at random λ, its sign and
+    /// log |f| from half the first root on, and the same roots (N = 12), on random vehicles (a
+    /// seeded loop). Below half the first root the two rigid-body eigenvalues ≈ −λ·M̄ sink
+    /// toward the round-off of the pieces' static stiffness, and neither elimination determines
+    /// the sign or size of det K there (only the count, which they share). The roots agree to
+    /// 1e-10: measured 4e-11 at worst, on vehicles with a Timoshenko segment and stiff joints,
+    /// where the round-off of either factorisation is that wide at the root.
     #[test]
     fn block_elimination_equals_the_dense_lblt_on_random_vehicles() {
         let mut seed = 0x9e37_79b9_7f4a_7c15u64;
@@ -733,8 +744,8 @@ mod tests {
             (seed >> 11) as f64 / (1u64 << 53) as f64
         };
         let mut ws = Workspace::new();
-        let (mut deferred, mut worst) = (0, 0.0f64);
-        for case in 0..60 {
+        let (mut deferred, mut worst, mut worst_log) = (0, 0.0f64, 0.0f64);
+        for case in 0..100 {
             let v = random_vehicle(&mut rnd);
             let n = 12;
             let d = v.roots_by(n, Factorisation::DenseLblt).unwrap();
@@ -751,28 +762,55 @@ mod tests {
                 }
                 assert_eq!(a.sign, b.sign, "case {case} at {lam}");
                 let dl = (a.log_abs - b.log_abs).abs();
-                if dl > 1e-9 {
-                    eprintln!(
-                        "case {case} lam {lam}: dlog {dl:e} deferred {}",
-                        ws.band.deferred
-                    );
-                }
+                worst_log = worst_log.max(dl / b.log_abs.abs().max(1.0));
+                assert!(
+                    dl <= 1e-9 * b.log_abs.abs().max(1.0),
+                    "case {case} at {lam}: {a:?} vs {b:?}"
+                );
             }
             let r = v.roots_by(n, Factorisation::BlockTridiagonal).unwrap();
             for (x, y) in r.iter().zip(&d) {
                 worst = worst.max((x - y).abs() / y);
-                if (x - y).abs() > 1e-12 * y {
-                    eprintln!(
-                        "case {case}: {x} vs {y}: {:e}; {:?} {:?} {:?}",
-                        (x - y) / y,
-                        v.segments,
-                        v.joints,
-                        v.point_masses
-                    );
-                }
                 assert!((x - y).abs() <= 1e-10 * y, "case {case}: {r:?} vs {d:?}");
             }
         }
-        eprintln!("deferred pivots: {deferred}, worst root difference {worst:e}");
+        eprintln!(
+            "carried pivots: {deferred}, worst log |f| difference {worst_log:e}, worst root difference {worst:e}"
+        );
+    }
+
+    /// At the frequency where the nose piece clamped at its aft end resonates, the first pivot
+    /// block (the nose station) is singular: its pivots are carried into the next block (14.5)
+    /// and the count, sign and log |f| are the dense ones there and on either side.
+    #[test]
+    fn a_singular_first_pivot_block_is_carried_and_the_count_is_exact() {
+        let v = Vehicle::jointed_beam(0.2, 3000.0, 3000.0).unwrap();
+        let det0 = |lam: f64| {
+            let k = v.assemble(lam).unwrap().k;
+            k[(0, 0)] * k[(1, 1)] - k[(0, 1)] * k[(1, 0)]
+        };
+        // the cantilever root of the nose piece (ℓ = 0.2): β·ℓ = 1.8751…, λ ≈ 9.38
+        let (mut lo, mut hi) = (9.0, 9.8);
+        assert!(det0(lo).signum() != det0(hi).signum());
+        for _ in 0..200 {
+            let m = 0.5 * (lo + hi);
+            if m <= lo || m >= hi {
+                break;
+            }
+            if det0(m).signum() == det0(lo).signum() {
+                lo = m;
+            } else {
+                hi = m;
+            }
+        }
+        assert!((lo * 0.2 - 1.875_104_068_7).abs() < 1e-8, "{lo}");
+        let mut ws = Workspace::new();
+        for lam in [lo, hi, lo * (1.0 - 1e-9), hi * (1.0 + 1e-9)] {
+            let a = v.factor_with(lam, &mut ws).unwrap();
+            assert!(ws.band.deferred >= 1 || lam != lo, "not carried at {lam}");
+            let b = v.factor_dense(lam).unwrap();
+            assert_eq!((a.count, a.sign), (b.count, b.sign), "at {lam}");
+            assert!((a.log_abs - b.log_abs).abs() < 1e-9, "{a:?} vs {b:?}");
+        }
     }
 }

@@ -83,6 +83,10 @@ impl Vehicle {
     /// `n ∉ [1, 100]` → [`CoreError::InvalidParameter`]; a root below the search floor or a
     /// failed isolation → [`CoreError::NoConvergence`].
     pub fn roots(&self, n: usize) -> CoreResult<Vec<f64>> {
+        #[cfg(test)]
+        if tests::DENSE.with(|d| d.get()) {
+            return self.roots_by(n, Factorisation::DenseLblt);
+        }
         self.roots_by(n, Factorisation::BlockTridiagonal)
     }
 
@@ -349,6 +353,8 @@ mod tests {
     thread_local! {
         /// factorisations made by [`Vehicle::probe`] on this thread
         pub(super) static PROBES: Cell<usize> = const { Cell::new(0) };
+        /// [`Vehicle::roots`] by the dense reference on this thread
+        pub(super) static DENSE: Cell<bool> = const { Cell::new(false) };
     }
 
     fn paper() -> Vehicle {
@@ -465,5 +471,37 @@ mod tests {
         let g = |x: f64| -> CoreResult<f64> { Ok((x - 0.1).powi(3) * 1e6) };
         let z = brent_bracketed(g, 0.0, 4.0, -1e3, 3.9f64.powi(3) * 1e6).unwrap();
         assert!((z - 0.1).abs() < 1e-5, "{z}");
+    }
+
+    /// The paper's critical thrust and the modes behind it (N = 8 and 32, the jointed beam and
+    /// the SI vehicle) are those of the dense LBLᵀ reference: P0cr to 1e-9 relative.
+    #[test]
+    fn the_papers_critical_thrust_is_the_dense_references() {
+        use crate::stability::{critical_force, CriticalOptions};
+        use crate::vehicle::VehicleRitz;
+        let beam = Vehicle::jointed_beam(0.2, 3000.0, 3000.0).unwrap();
+        for n in [8usize, 32] {
+            let crit = |dense: bool| {
+                DENSE.with(|d| d.set(dense));
+                let m = VehicleRitz::new(&beam, n).unwrap();
+                let c = critical_force(&m, &CriticalOptions::default()).unwrap();
+                DENSE.with(|d| d.set(false));
+                c
+            };
+            let (a, b) = (crit(false), crit(true));
+            assert!(
+                (a.p0 - b.p0).abs() <= 1e-9 * b.p0,
+                "N = {n}: {a:?} vs {b:?}"
+            );
+            assert_eq!((a.kind, a.modes), (b.kind, b.modes));
+            let v = paper();
+            let (ra, rb) = (
+                v.roots(n).unwrap(),
+                v.roots_by(n, Factorisation::DenseLblt).unwrap(),
+            );
+            for (x, y) in ra.iter().zip(&rb) {
+                assert!((x - y).abs() <= 1e-12 * y, "N = {n}: {x} vs {y}");
+            }
+        }
     }
 }
