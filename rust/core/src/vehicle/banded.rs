@@ -19,8 +19,8 @@
 //! taken: the DOFs left of the block are carried into the next one and eliminated with it
 //! (14.5), which is the same congruence on a coarser partition and keeps the growth bounded
 //! near the frequencies where a pivot block is singular (those of the nose part clamped at the
-//! block's aft end). A zero pivot in the last block is a root of K (14.6): the elimination
-//! reports it, and the caller moves λ by a relative 1e-12, as the dense path does.
+//! block's aft end). A zero pivot in the last block means det K = 0 to round-off (14.6): the
+//! elimination reports it, and the caller redoes that λ by the dense factorisation.
 
 /// Multipliers larger than this defer a pivot into the next block (14.5).
 const DEFER: f64 = 1e3;

@@ -404,15 +404,17 @@ impl Vehicle {
 
     /// Factorises the dynamic stiffness at λ by the block-tridiagonal elimination of
     /// [`super::banded`] (docs/theory.md §14: the count by (14.3)–(14.4), the root function by
-    /// the product of the pivots' determinants (14.3)), on the buffers of `ws`.
+    /// the product of the pivots' determinants (14.3)), on the buffers of `ws`; at a zero pivot
+    /// of the last block (14.6) by the dense reference.
     pub(crate) fn factor_with(&self, lam: f64, ws: &mut Workspace) -> CoreResult<Factor> {
         let info = self.assemble_into(lam, ws)?;
-        let inertia = ws
-            .band
-            .factor(info.n)
-            .map_err(|_| CoreError::NoConvergence {
-                what: "Wittrick-Williams count (trial frequency at a singular pivot)",
-            })?;
+        let Ok(inertia) = ws.band.factor(info.n) else {
+            // a zero pivot in the last block (14.6): det K = 0 to round-off, where the sign the
+            // round-off gives the last pivot decides the count; the dense LBLᵀ, whose
+            // interchanges range over the whole matrix, decides it as before (or fails, and the
+            // search moves λ)
+            return self.factor_dense(lam);
+        };
         Ok(Factor {
             count: (info.j0 + inertia.neg).saturating_sub(2),
             sign: info.sign_a * inertia.sign,
@@ -811,6 +813,37 @@ mod tests {
             let b = v.factor_dense(lam).unwrap();
             assert_eq!((a.count, a.sign), (b.count, b.sign), "at {lam}");
             assert!((a.log_abs - b.log_abs).abs() < 1e-9, "{a:?} vs {b:?}");
+        }
+    }
+
+    /// A grid point within round-off of a pair of close roots (the symmetric beam with a soft
+    /// joint at λ = 13π, where each half is at a free–free frequency) makes the last pivot of
+    /// the block elimination exactly 0; the dense factorisation decides that λ (14.6), and the
+    /// forty roots come out.
+    #[test]
+    fn an_exact_zero_last_pivot_falls_back_to_the_dense_factorisation() {
+        let v = Vehicle::jointed_beam(0.5, 0.01, 0.01).unwrap();
+        let lam = 4.084_070_508_094_918_5e1;
+        let mut ws = Workspace::new();
+        v.assemble_into(lam, &mut ws).unwrap();
+        assert_eq!(
+            ws.band.factor(v.dof_count()),
+            Err(super::super::banded::SingularPivot)
+        );
+        let a = v.factor_with(lam, &mut ws).unwrap();
+        let b = v.factor_dense(lam).unwrap();
+        assert_eq!((a.count, a.sign, a.log_abs), (b.count, b.sign, b.log_abs));
+        // the roots come in pairs about 1e-9 apart (relative), closer than either factorisation
+        // resolves them: each is certified by the dense count 1e-6 away instead
+        let r = v.roots(40).unwrap();
+        for (k, &x) in r.iter().enumerate() {
+            let first = r.iter().position(|&y| (y - x).abs() <= 1e-7 * x).unwrap();
+            assert_eq!(
+                v.factor_dense(x * (1.0 - 1e-6)).unwrap().count,
+                first,
+                "{k}"
+            );
+            assert!(v.factor_dense(x * (1.0 + 1e-6)).unwrap().count > k, "{k}");
         }
     }
 }

@@ -236,6 +236,7 @@ impl Vehicle {
             Ok(f) => (lam, f),
             Err(_) => {
                 let l = lam * (1.0 + 1e-12);
+
                 (l, self.factor_by(l, pr.method, &mut pr.ws)?)
             }
         };
