@@ -26,9 +26,9 @@ class ThrustOverflowError(ValueError):
     def __init__(self, name: str, thrust) -> None:
         self.thrust = thrust
         super().__init__(
-            f"{name} = {thrust!r} N is out of range: the elastic model at this thrust grows "
-            "beyond the floating-point range within one control sample (allowed: a thrust whose "
-            "one-sample transition is finite)"
+            f"{name} = {thrust!r} N is out of range: the elastic model at this thrust grows by more "
+            "than 1e300 within one control sample (allowed: a thrust whose one-sample transition "
+            "stays within 1e300, the headroom of the closed loop's eigen-solve)"
         )
 
     def renamed(self, name: str) -> ThrustOverflowError:

@@ -41,6 +41,12 @@ pub const FLUSH_BELOW: f64 = 1e-150;
 /// Most airframe states the loop takes (the closed-loop eigenproblem stays small).
 pub const MAX_AIRFRAME_STATES: usize = 400;
 
+/// Largest magnitude of an entry of the one-sample transition `[Φ Γ]`: beyond it the closed
+/// loop's eigen-solve (whose balancing and Householder norms square entries' sums) loses the
+/// spectrum to overflow — at 1.6e308 it returns every eigenvalue as 0 — so such a thrust is
+/// refused rather than reported with a growth rate of −∞.
+pub const TRANSITION_LIMIT: f64 = 1e300;
+
 /// How an airframe's state is laid out, for the structured frequency response.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Layout {
@@ -289,6 +295,10 @@ impl DiscreteStep {
         );
     }
 
+    /// The sampled plant `Φ = e^{A·t}`, `Γ = ∫₀ᵗ e^{A·s} ds·b` from one exponential of the
+    /// augmented matrix; every entry of it at most [`TRANSITION_LIMIT`] in magnitude, else the
+    /// exponential is reported as not converged (the thrust grows the elastic model beyond what
+    /// the loop's eigen-solve and simulation can carry in one sample).
     fn from_exponential(a: &DMatrix<f64>, b: &[f64], t: f64) -> CoreResult<Self> {
         let n = a.nrows();
         let mut m = DMatrix::<f64>::zeros(n + 1, n + 1);
@@ -305,7 +315,7 @@ impl DiscreteStep {
             });
         }
         let e = m.exp();
-        if e.iter().any(|v| !v.is_finite()) {
+        if e.iter().any(|v| !(v.abs() <= TRANSITION_LIMIT)) {
             return Err(CoreError::NoConvergence {
                 what: "matrix exponential of the plant",
             });
