@@ -10,23 +10,12 @@ first agree on the samples (frozen schedule, no actuator limit reached).
 
 from __future__ import annotations
 
-import statistics
-import time
-
 import numpy as np
 from scipy import signal
 
+from _common import median_time
 from flexlv import _core
 from flexlv.ascent_loop import LAUNCHER_CONTROLLER, LAUNCHER_FILTERS, example_launcher_ascent
-
-
-def median(fn, repeats: int = 3) -> float:
-    out = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        out.append(time.perf_counter() - t0)
-    return statistics.median(out)
 
 
 def main() -> None:
@@ -49,10 +38,10 @@ def main() -> None:
     core = _core.loop_simulate(op.config, op.airframe, seconds, np.zeros(n), x0)
     np.testing.assert_allclose(ours.theta, core.theta[:n], atol=1e-12)
 
-    t_seg = median(lambda: loop._loop(loop.flight_point(t), (0.2, 0.5), nf))
-    t_ours = median(lambda: loop.simulate(sched, t, t + seconds, segment=seconds, frozen=t)) - t_seg
-    t_core = median(lambda: _core.loop_simulate(op.config, op.airframe, seconds, np.zeros(n), x0))
-    t_scipy = median(lambda: signal.dlsim(cl, np.zeros((n, 1)), x0=xcl))
+    t_seg = median_time(lambda: loop._loop(loop.flight_point(t), (0.2, 0.5), nf))
+    t_ours = median_time(lambda: loop.simulate(sched, t, t + seconds, segment=seconds, frozen=t)) - t_seg
+    t_core = median_time(lambda: _core.loop_simulate(op.config, op.airframe, seconds, np.zeros(n), x0))
+    t_scipy = median_time(lambda: signal.dlsim(cl, np.zeros((n, 1)), x0=xcl))
     per = 1e6 / n
     print(f"closed loop of {a.shape[0]} states, {n} samples at {loop.fs:g} Hz")
     print(f"segment (vehicle, flight plant, loop, open loop): {t_seg * 1e3:.1f} ms")

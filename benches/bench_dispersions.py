@@ -16,36 +16,14 @@ from __future__ import annotations
 import argparse
 import math
 import os
-import statistics
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
-import scipy.stats as st
 
 import flexlv
+from _common import PARAMETERS, wall_and_cpu
 from flexlv.dispersions.run import critical_thrust
-
-PARAMETERS = {
-    "kr": st.uniform(0.5, 1.0),
-    "ks": st.uniform(0.5, 1.0),
-    "ei": st.uniform(0.85, 0.3),
-    "mass_per_length": st.uniform(0.9, 0.2),
-    "damping": st.uniform(0.5, 1.0),
-    "tau": st.uniform(0.8, 0.4),
-}
-
-
-def timed(fn, repeats: int) -> tuple[float, float]:
-    """Median wall time and median process CPU time (all threads) over ``repeats`` runs."""
-    wall, cpu = [], []
-    for _ in range(repeats):
-        t0, c0 = time.perf_counter(), time.process_time()
-        fn()
-        wall.append(time.perf_counter() - t0)
-        cpu.append(time.process_time() - c0)
-    return statistics.median(wall), statistics.median(cpu)
 
 
 def main() -> None:
@@ -61,7 +39,7 @@ def main() -> None:
 
     if not args.quick:
         p0s = np.linspace(0.0, 0.95, 10) * crit
-        wall, cpu = timed(lambda: run(1000, p0s), 1)
+        wall, cpu = wall_and_cpu(lambda: run(1000, p0s), 1)
         print(
             f"full run 1000 samples x 10 P0 x 3 notches: {wall:6.1f} s wall, {cpu:6.1f} s CPU (target <= 60 s)"
         )
@@ -70,7 +48,7 @@ def main() -> None:
     sizes = [(100, 5), (1000, 3)] + ([] if args.quick else [(10_000, 1)])
     per_case = None
     for n, repeats in sizes:
-        wall, cpu = timed(lambda n=n: run(n, small), repeats)
+        wall, cpu = wall_and_cpu(lambda n=n: run(n, small), repeats)
         per_case = wall / (n * small.size * 3)
         print(
             f"n_samples = {n:6d} x 2 P0 x 3 notches: median {wall:7.2f} s wall, {cpu:7.2f} s CPU "
@@ -85,7 +63,7 @@ def main() -> None:
         return
     p0_n = float(small[0])  # the loop takes thrusts in N
     fb = loop.bending_frequency(p0_n)
-    base, _ = timed(lambda: numpy_loop(loop, p0_n, 2.0, "adaptive", fb, math.radians(0.2)), 3)
+    base, _ = wall_and_cpu(lambda: numpy_loop(loop, p0_n, 2.0, "adaptive", fb, math.radians(0.2)), 3)
     print(
         f"baseline: one adaptive case (2 s at 1 kHz) in plain numpy {base:.3f} s; flexlv {1e3 * per_case:.2f} ms "
         f"per case (all three notch options averaged): {base / per_case:.0f}x"

@@ -27,23 +27,12 @@ import time
 from pathlib import Path
 
 import numpy as np
-import scipy.stats as st
 import xarray as xr
 
 import flexlv
+from _common import FRACTIONS, NOTCHES, PARAMETERS
 from flexlv.dispersions.parameters import check_parameters, draw_factors
 from flexlv.dispersions.run import compute_samples, critical_thrust, loop_spec
-
-PARAMETERS = {
-    "kr": st.uniform(0.5, 1.0),
-    "ks": st.uniform(0.5, 1.0),
-    "ei": st.uniform(0.85, 0.3),
-    "mass_per_length": st.uniform(0.9, 0.2),
-    "damping": st.uniform(0.5, 1.0),
-    "tau": st.uniform(0.8, 0.4),
-}
-FRACTIONS = (0.5, 0.93)
-NOTCHES = ("none", "fixed", "adaptive")
 
 
 def load() -> str:

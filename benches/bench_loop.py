@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import math
 import os
-import statistics
 import time
 
 import numpy as np
@@ -20,6 +19,7 @@ from scipy import signal
 from scipy.linalg import expm
 
 import flexlv
+from _common import wall_and_cpu
 
 
 def numpy_loop(loop: flexlv.PitchLoop, p0: float, t_end: float, notch: str, f0: float, ref: float):
@@ -94,15 +94,8 @@ def numpy_loop(loop: flexlv.PitchLoop, p0: float, t_end: float, notch: str, f0: 
 
 
 def median_time(fn, repeats: int) -> tuple[float, float]:
-    """Median wall time and median thread-CPU time (the machine is shared: CPU time is what the
-    code costs, wall time what a user sees under the current load)."""
-    wall, cpu = [], []
-    for _ in range(repeats):
-        t0, c0 = time.perf_counter(), time.thread_time()
-        fn()
-        wall.append(time.perf_counter() - t0)
-        cpu.append(time.thread_time() - c0)
-    return statistics.median(wall), statistics.median(cpu)
+    """Median wall time and median thread-CPU time (:func:`_common.wall_and_cpu`)."""
+    return wall_and_cpu(fn, repeats, time.thread_time)
 
 
 def main():

@@ -13,13 +13,12 @@ from __future__ import annotations
 
 import argparse
 import os
-import statistics
-import time
 
 import control
 import numpy as np
 
 import flexlv
+from _common import median_time
 
 
 def flexlv_margins(p0s):
@@ -37,15 +36,6 @@ def python_control_margins(loop, p0s):
         stable = bool(np.max(np.abs(control.feedback(L).poles())) < 1.0)
         out.append((stable, np.asarray(gm), np.asarray(pm), np.asarray(wpc), np.asarray(wgc)))
     return out
-
-
-def median_time(fn, repeats):
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
 
 
 def main():

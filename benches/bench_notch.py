@@ -16,11 +16,11 @@ from __future__ import annotations
 
 import math
 import statistics
-import time
 
 import numpy as np
 from scipy import signal
 
+from _common import wall_times
 from flexlv import AdaptiveNotch, NotchFilter
 
 FS, F, BW, N = 1000.0, 50.0, 10.0, 1_000_000
@@ -55,11 +55,7 @@ def python_frls(x, fs, f0, bw, lam=0.998, p0=1e-4, p_max=1e-2):
 
 def median_time(fn, repeat):
     """(median, best) wall time of ``repeat`` calls."""
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
+    times = wall_times(fn, repeat)
     return statistics.median(times), min(times)
 
 

@@ -28,20 +28,9 @@ import statistics
 import time
 
 import numpy as np
-import scipy.stats as st
 
 import flexlv
-
-PARAMETERS = {
-    "kr": st.uniform(0.5, 1.0),
-    "ks": st.uniform(0.5, 1.0),
-    "ei": st.uniform(0.85, 0.3),
-    "mass_per_length": st.uniform(0.9, 0.2),
-    "damping": st.uniform(0.5, 1.0),
-    "tau": st.uniform(0.8, 0.4),
-}
-FRACTIONS = (0.5, 0.93)
-NOTCHES = ("none", "fixed", "adaptive")  # thrusts as fractions of the nominal critical thrust
+from _common import FRACTIONS, NOTCHES, PARAMETERS
 
 
 def load() -> str:

@@ -9,10 +9,9 @@ Run: ``.venv/bin/python benches/bench_vehicle.py`` (prints medians and ratios).
 from __future__ import annotations
 
 import os
-import statistics
-import time
 
 import flexlv
+from _common import median_time
 from flexlv.oracle import FiniteElementVehicle
 
 S, J, P = flexlv.Segment, flexlv.Joint, flexlv.PointMass
@@ -37,15 +36,6 @@ def five_segment() -> flexlv.Vehicle:
             P(28.0, 3000.0, 600.0),
         ],
     )
-
-
-def median_time(fn, repeat: int) -> float:
-    ts = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        ts.append(time.perf_counter() - t0)
-    return statistics.median(ts)
 
 
 def main() -> None:
