@@ -67,6 +67,18 @@ def test_every_public_name_resolves_and_is_listed():
         _ = flexlv.Pitchloop
 
 
+def test_stages_star_imported_for_type_checkers_export_exactly_their_names():
+    """A stage that ``flexlv/__init__.py`` imports with ``*`` for the type checkers exports (its
+    ``__all__``) exactly the names that flexlv resolves from it: what a type checker sees is what
+    ``flexlv.<name>`` gives."""
+    src = Path(flexlv.__file__).read_text(encoding="utf-8")
+    stages = re.findall(r"^    from (flexlv\.\w+) import \*", src, re.M)
+    assert len(stages) >= 4, stages
+    for stage in stages:
+        exported = set(importlib.import_module(stage).__all__)
+        assert exported == {n for n, m in flexlv._LAZY.items() if m == stage}, stage
+
+
 def test_paper_structure_summary_has_the_table():
     from flexlv.study.paper import PAPER_CASES, structure_summary
 

@@ -67,6 +67,7 @@ _LAZY: dict[str, str] = {
     "pulsating_response": "flexlv.dynamics",
     "pulsating_stability_chart": "flexlv.dynamics",
     # control
+    "FROM_VEHICLE": "flexlv.control",
     "AdaptiveNotch": "flexlv.control",
     "NotchFilter": "flexlv.control",
     "NotchTrackingResult": "flexlv.control",
@@ -132,88 +133,8 @@ _SUBMODULES = (
     "flight",
 )
 
-__all__ = [
-    "__version__",
-    "ConvergenceError",
-    "DivergenceError",
-    "JointedBeam",
-    "Modes",
-    "RitzModel",
-    "CriticalForce",
-    "CriticalThrust",
-    "FrequencySweep",
-    "Convergence",
-    "critical_force_points",
-    "StabilityMap",
-    "MapConvergence",
-    "stability_map",
-    "vehicle_stability_map",
-    "frequency_sweep",
-    "Vehicle",
-    "Segment",
-    "Joint",
-    "PointMass",
-    "ModalVehicle",
-    "TimeResponse",
-    "DampingParadox",
-    "destabilisation_paradox",
-    "ElasticModel",
-    # thrust beyond the constant follower
-    "DirectionControl",
-    "critical_thrust_controlled",
-    "direction_control_map",
-    "FloquetResult",
-    "PulsatingChart",
-    "PulsatingResponse",
-    "floquet",
-    "principal_region_boundaries",
-    "pulsating_response",
-    "pulsating_stability_chart",
-    "AdaptiveNotch",
-    "NotchFilter",
-    "NotchTrackingResult",
-    "notch_coefficients",
-    "RigidPitch",
-    "LinearAnalysis",
-    "LoopEigenvalues",
-    "LoopResponse",
-    "LoopMargins",
-    "MarginCriteria",
-    "PitchLoop",
-    "OperatingPoint",
-    "PDController",
-    "BandwidthDesign",
-    "Actuator",
-    "SecondOrderActuator",
-    "Imu",
-    "TailForce",
-    "Rolloff",
-    "Notch",
-    "Estimator",
-    "FilterChain",
-    "FixedNotch",
-    "AdaptiveCascade",
-    "ChannelFilters",
-    "AscentPoint",
-    "AscentMargins",
-    "ascent_margins",
-    "example_ascent",
-    "example_ascent_points",
-    "Engine",
-    "SloshMode",
-    "Aerodynamics",
-    "Sensor",
-    "Ascent",
-    "AscentLoop",
-    "AscentMarginTable",
-    "SloshTank",
-    "dispersions",
-    "stable_probability",
-    "FiniteElementBeam",
-    "FiniteElementCritical",
-    "FiniteElementVehicle",
-    "ReducedFiniteElementVehicle",
-]
+#: The public names: the core's errors and version, and every name of :data:`_LAZY`.
+__all__ = ["__version__", "ConvergenceError", "DivergenceError", *_LAZY]
 
 
 #: True only for static type checkers (``typing`` itself is not imported: it costs more than the rest).
@@ -252,83 +173,13 @@ def __dir__() -> list[str]:
 
 
 if TYPE_CHECKING:  # the names as static type checkers and IDEs see them
+    # (a stage imported with * is one whose __all__ is exactly its names in _LAZY)
     from flexlv.ascent import Ascent
     from flexlv.ascent_loop import AscentLoop, AscentMarginTable, SloshTank
-    from flexlv.control import (
-        Actuator,
-        AdaptiveCascade,
-        AdaptiveNotch,
-        AscentMargins,
-        AscentPoint,
-        BandwidthDesign,
-        ChannelFilters,
-        Estimator,
-        FilterChain,
-        FixedNotch,
-        Imu,
-        LinearAnalysis,
-        LoopEigenvalues,
-        LoopMargins,
-        LoopResponse,
-        MarginCriteria,
-        Notch,
-        NotchFilter,
-        NotchTrackingResult,
-        OperatingPoint,
-        PDController,
-        PitchLoop,
-        RigidPitch,
-        Rolloff,
-        SecondOrderActuator,
-        TailForce,
-        ascent_margins,
-        example_ascent,
-        example_ascent_points,
-        notch_coefficients,
-    )
+    from flexlv.control import *  # noqa: F403
     from flexlv.dispersions import dispersions, stable_probability
-    from flexlv.dynamics import (
-        DampingParadox,
-        DirectionControl,
-        ElasticModel,
-        FloquetResult,
-        Joint,
-        ModalVehicle,
-        PointMass,
-        PulsatingChart,
-        PulsatingResponse,
-        Segment,
-        TimeResponse,
-        Vehicle,
-        critical_thrust_controlled,
-        destabilisation_paradox,
-        direction_control_map,
-        floquet,
-        principal_region_boundaries,
-        pulsating_response,
-        pulsating_stability_chart,
-    )
+    from flexlv.dynamics import *  # noqa: F403
     from flexlv.flight import Aerodynamics, Engine, Sensor, SloshMode
-    from flexlv.maps import (
-        MapConvergence,
-        StabilityMap,
-        frequency_sweep,
-        stability_map,
-        vehicle_stability_map,
-    )
-    from flexlv.oracle import (
-        FiniteElementBeam,
-        FiniteElementCritical,
-        FiniteElementVehicle,
-        ReducedFiniteElementVehicle,
-    )
-    from flexlv.structure import (
-        Convergence,
-        CriticalForce,
-        CriticalThrust,
-        FrequencySweep,
-        JointedBeam,
-        Modes,
-        RitzModel,
-        critical_force_points,
-    )
+    from flexlv.maps import *  # noqa: F403
+    from flexlv.oracle import *  # noqa: F403
+    from flexlv.structure import *  # noqa: F403

@@ -622,6 +622,8 @@ class Ascent:
         import matplotlib.pyplot as plt
         from matplotlib.axes import Axes
 
+        from flexlv.control._params import finish_axes
+
         n_modes = as_int("n_modes", n_modes, 1, 100)
         if ax is not None and not (
             isinstance(ax, (Sequence, np.ndarray)) and len(ax) == 2 and all(isinstance(a, Axes) for a in ax)
@@ -639,11 +641,7 @@ class Ascent:
         for k in range(n_modes):
             ax[1].plot(t, f[:, k], "o-", label=f"bending mode {k + 1}")
         ax[1].set_ylabel("frequency [Hz]")
-        ax[1].set_xlabel("flight time [s]")
-        for a in ax:
-            a.grid(True, alpha=0.3)
-            a.legend(fontsize=7)
-        return ax
+        return finish_axes(ax, "flight time [s]", fontsize=7)
 
     def __repr__(self) -> str:
         return (

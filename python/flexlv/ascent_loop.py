@@ -412,7 +412,7 @@ class AscentMarginTable:
         slosh frequencies along the ascent; returns the four axes."""
         import matplotlib.pyplot as plt
 
-        from flexlv.control._params import axes
+        from flexlv.control._params import axes, finish_axes
 
         modes = as_int("modes", modes, 0, 100)
         ax = axes(ax, 4, lambda: plt.subplots(4, 1, sharex=True, figsize=(7, 10))[1])
@@ -422,31 +422,41 @@ class AscentMarginTable:
         ax[0].plot(t, self.phase_margin_deg, "^-", label="PM [deg]")
         ax[0].set_ylabel("rigid margins")
         for k in range(min(modes, self.bending_frequency.shape[1])):
-            ph = self.bending_stabilisation[:, k] == "phase"
-            g = self.bending_stabilisation[:, k] == "gain"
-            v = self.bending_margin[:, k]
-            ax[1].plot(t, np.where(ph, v, np.nan), "o-", color=f"C{k}", label=f"mode {k + 1} phase [deg]")
-            ax[1].plot(t, np.where(g, v, np.nan), "s--", color=f"C{k}", label=f"mode {k + 1} gain [dB]")
+            _plot_mode_margin(
+                ax[1],
+                t,
+                self.bending_stabilisation[:, k],
+                self.bending_margin[:, k],
+                f"C{k}",
+                f"mode {k + 1}",
+            )
         ax[1].set_ylabel("bending margins")
         for k, name in enumerate(self.slosh_tanks):
-            ph = self.slosh_stabilisation[:, k] == "phase"
-            g = self.slosh_stabilisation[:, k] == "gain"
-            v = self.slosh_margin[:, k]
-            ax[2].plot(t, np.where(ph, v, np.nan), "o-", color=f"C{k + 5}", label=f"{name} phase [deg]")
-            ax[2].plot(t, np.where(g, v, np.nan), "s--", color=f"C{k + 5}", label=f"{name} gain [dB]")
+            _plot_mode_margin(
+                ax[2], t, self.slosh_stabilisation[:, k], self.slosh_margin[:, k], f"C{k + 5}", name
+            )
         ax[2].set_ylabel("slosh margins")
         for k in range(min(modes, self.bending_frequency.shape[1])):
             ax[3].plot(t, self.bending_frequency[:, k], "o-", color=f"C{k}", label=f"bending {k + 1}")
         for k, name in enumerate(self.slosh_tanks):
             ax[3].plot(t, self.slosh_frequency[:, k], "x:", color=f"C{k + 5}", label=f"slosh {name}")
         ax[3].set_ylabel("frequency [Hz]")
-        ax[3].set_xlabel("flight time [s]")
         for a in ax[:3]:
             a.axhline(0.0, color="k", lw=0.6)
-        for a in ax:
-            a.grid(True, alpha=0.3)
-            a.legend(fontsize=7, ncol=2)
-        return ax
+        return finish_axes(ax, "flight time [s]", fontsize=7, ncol=2)
+
+
+def _plot_mode_margin(a, t, stabilisation, margin, color: str, name: str) -> None:
+    """One mode's margin along the ascent on the axes ``a``: in deg where it is phase-stabilised
+    (circles), in dB where gain-stabilised (squares)."""
+    for kind, style, unit in (("phase", "o-", "deg"), ("gain", "s--", "dB")):
+        a.plot(
+            t,
+            np.where(stabilisation == kind, margin, np.nan),
+            style,
+            color=color,
+            label=f"{name} {kind} [{unit}]",
+        )
 
 
 @dataclass(frozen=True)
@@ -487,7 +497,7 @@ class AscentResponse:
         """Attitude, sensed attitude and engine angle against the flight time; returns the axes."""
         import matplotlib.pyplot as plt
 
-        from flexlv.control._params import axes
+        from flexlv.control._params import axes, finish_axes
 
         ax = axes(ax, 2, lambda: plt.subplots(2, 1, sharex=True, figsize=(7, 5))[1])
         ax[0].plot(self.time, np.degrees(self.theta), label="θ rigid")
@@ -495,11 +505,7 @@ class AscentResponse:
         ax[0].set_ylabel("attitude [deg]")
         ax[1].plot(self.time, np.degrees(self.delta), "C2")
         ax[1].set_ylabel("engine angle [deg]")
-        ax[1].set_xlabel("flight time [s]")
-        for a in ax:
-            a.grid(True, alpha=0.3)
-        ax[0].legend(fontsize=7)
-        return ax
+        return finish_axes(ax, "flight time [s]", legend=ax[:1], fontsize=7)
 
 
 class AscentLoop:

@@ -9,40 +9,21 @@ import numpy as np
 import pytest
 
 import flexlv
-from flexlv.control.parts import SecondOrderActuator
-from flexlv.flight import example_launcher
 
 
 @pytest.fixture(scope="module")
-def launcher():
-    return example_launcher()
-
-
-def _loop(launcher, **kw):
-    return flexlv.PitchLoop(
-        launcher.vehicle,
-        engine=launcher.engine,
-        slosh=list(launcher.slosh),
-        sensors=list(launcher.sensors),
-        actuator=SecondOrderActuator(8.0, 0.7),
-        thrust=launcher.thrust,
-        **kw,
-    )
-
-
-@pytest.fixture(scope="module")
-def modes(launcher):
-    af = _loop(launcher).airframe(launcher.thrust)
+def modes(launcher, launcher_loop):
+    af = launcher_loop().airframe(launcher.thrust)
     return np.array([f for f, _ in af.modes])
 
 
 @pytest.mark.parametrize("seed", [1, 2, 3])
-def test_two_sections_lock_onto_two_different_bending_modes(launcher, modes, seed):
+def test_two_sections_lock_onto_two_different_bending_modes(launcher, launcher_loop, modes, seed):
     # the model's first two bending modes at lift-off (≈ 1.05 and 2.8 Hz)
     assert modes[0] == pytest.approx(1.04, rel=0.03) and modes[1] == pytest.approx(2.79, rel=0.03)
     f0 = (1.2 * modes[0], 0.8 * modes[1])
     cascade = flexlv.AdaptiveCascade(f0=f0, min_separation=1.0)
-    loop = _loop(launcher, filters=flexlv.FilterChain(adaptive=cascade))
+    loop = launcher_loop(filters=flexlv.FilterChain(adaptive=cascade))
     # a 0.2° step with a small dither on the reference (the loop's own excitation of its modes)
     t_end = 60.0
     n = int(t_end * loop.fs)
@@ -66,10 +47,10 @@ def test_two_sections_lock_onto_two_different_bending_modes(launcher, modes, see
     assert np.all(np.abs(end - f0) > 0.1 * end)
 
 
-def test_the_cascade_is_analysed_at_its_initial_centres(launcher, modes):
+def test_the_cascade_is_analysed_at_its_initial_centres(launcher, launcher_loop, modes):
     f0 = (1.2 * modes[0], 0.8 * modes[1])
-    loop = _loop(launcher, filters=flexlv.FilterChain(adaptive=flexlv.AdaptiveCascade(f0=f0)))
-    single = _loop(launcher)
+    loop = launcher_loop(filters=flexlv.FilterChain(adaptive=flexlv.AdaptiveCascade(f0=f0)))
+    single = launcher_loop()
     pt = loop.at(launcher.thrust, "adaptive")
     assert pt.notch_frequency == pytest.approx(f0[0])
     # both sections in the open loop, on both channels: two more filter states per channel than
@@ -79,8 +60,7 @@ def test_the_cascade_is_analysed_at_its_initial_centres(launcher, modes):
     assert sum("filter_theta" in s for s in ol.state_labels) == n1 + 2
     assert sum("filter_rate" in s for s in ol.state_labels) == n1 + 2
     # the open loop equals the loop with the two sections as fixed notches at the centres
-    fixed = _loop(
-        launcher,
+    fixed = launcher_loop(
         filters=flexlv.FilterChain(
             notches=(flexlv.FixedNotch(f0[1], loop.notch_bandwidth),), notch=flexlv.Notch(f0=f0[0])
         ),

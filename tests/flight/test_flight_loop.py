@@ -11,25 +11,13 @@ import pytest
 import flexlv
 from flexlv.control.flight_loop import sensor_station
 from flexlv.control.parts import SecondOrderActuator
-from flexlv.flight import Sensor, example_launcher
+from flexlv.flight import Sensor
 
 
 @pytest.fixture(scope="module")
-def launcher():
-    return example_launcher()
-
-
-@pytest.fixture(scope="module")
-def loop(launcher):
+def loop(launcher_loop):
     # the default loop: only the launcher's parts and its actuator are given
-    return flexlv.PitchLoop(
-        launcher.vehicle,
-        engine=launcher.engine,
-        slosh=list(launcher.slosh),
-        sensors=list(launcher.sensors),
-        actuator=SecondOrderActuator(8.0, 0.7),
-        thrust=launcher.thrust,
-    )
+    return launcher_loop()
 
 
 def test_default_loop_is_stable_at_lift_off(launcher, loop):

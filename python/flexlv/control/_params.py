@@ -11,7 +11,7 @@ import numpy as np
 
 from flexlv import _validate
 
-__all__ = ["real", "integer", "optional_real", "flag", "axes"]
+__all__ = ["real", "integer", "optional_real", "flag", "axes", "finish_axes"]
 
 
 def real(
@@ -85,3 +85,15 @@ def axes(ax, n: int, new):
             f"got {type(ax).__name__} {ax!r}"
         )
     return items
+
+
+def finish_axes(ax, xlabel: str, legend=None, **legend_kw):
+    """The stacked charts ``ax`` (sharing their x axis) finished and returned: ``xlabel`` under
+    the last one, a light grid on each, a legend (``legend_kw``) on each of ``legend`` (default:
+    every one)."""
+    ax[-1].set_xlabel(xlabel)
+    for a in ax:
+        a.grid(True, alpha=0.3)
+    for a in ax if legend is None else legend:
+        a.legend(**legend_kw)
+    return ax

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from flexlv.control._params import axes, integer
+from flexlv.control._params import axes, finish_axes, integer
 from flexlv.control.pitch import RigidPitch
 
 __all__ = [
@@ -147,11 +147,7 @@ class AscentMargins:
             ax[2].plot(t, [m.mode_margin[0, k] for m in self.margins], "o-", label=f"mode {k + 1}")
         ax[2].axhline(0.0, color="k", lw=0.6)
         ax[2].set_ylabel("bending margin [dB or deg]")
-        ax[2].set_xlabel("flight time [s]")
-        for a in ax:
-            a.grid(True, alpha=0.3)
-            a.legend(fontsize=7)
-        return ax
+        return finish_axes(ax, "flight time [s]", fontsize=7)
 
 
 def ascent_margins(points, notch: str | None = None, *, vehicle, criteria=None, **parts) -> AscentMargins:

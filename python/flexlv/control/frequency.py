@@ -8,11 +8,12 @@ import numpy as np
 
 from flexlv.control._params import axes
 
-__all__ = ["response_grid", "nichols_chart", "bode_diagram"]
+__all__ = ["response_grid", "bending_peaks", "nichols_chart", "bode_diagram"]
 
 
 def response_grid(point, margins) -> np.ndarray:
-    """The frequencies [Hz] a chart draws: 4000 log-spaced up to Nyquist and every bending peak."""
+    """The frequencies [Hz] a chart of ``point`` (an operating point or a loop, sampled at
+    ``point.fs``) draws: 4000 log-spaced up to Nyquist and every bending peak of ``margins``."""
     nyq = point.fs / 2
     f = np.geomspace(1e-3, nyq * (1 - 1e-9), 4000)
     extra = [
@@ -21,6 +22,20 @@ def response_grid(point, margins) -> np.ndarray:
         if np.isfinite(margins.peak_frequency_hz[0, k])
     ]
     return np.unique(np.concatenate([f, extra]))
+
+
+def bending_peaks(margins, f: np.ndarray):
+    """The open-loop peak of each bending mode of the one-thrust ``margins`` that has one, on the
+    chart's frequencies ``f`` [Hz]: ``(k, fp, i, kind, unit)``, the mode's index, its peak
+    frequency [Hz], the index of the nearest frequency of ``f``, how it is stabilised
+    (``"phase"`` or ``"gain"``) and the unit of its margin ``margins.mode_margin[0, k]``."""
+    for k in range(margins.n_modes):
+        fp = margins.peak_frequency_hz[0, k]
+        if not np.isfinite(fp):
+            continue
+        i = int(np.argmin(np.abs(f - fp)))
+        kind = "phase" if margins.phase_stabilised[0, k] else "gain"
+        yield k, fp, i, kind, "deg" if kind == "phase" else "dB"
 
 
 def _response(point):
@@ -44,13 +59,7 @@ def nichols_chart(point, ax=None):
     ax.plot(phase, gain, lw=0.9)
     for k in range(-3, 2):
         ax.plot(-180 + 360 * k, 0, "r+", ms=10)
-    for k in range(m.n_modes):
-        fp = m.peak_frequency_hz[0, k]
-        if not np.isfinite(fp):
-            continue
-        i = int(np.argmin(np.abs(f - fp)))
-        kind = "phase" if m.phase_stabilised[0, k] else "gain"
-        unit = "deg" if kind == "phase" else "dB"
+    for k, fp, i, kind, unit in bending_peaks(m, f):
         ax.annotate(
             f"mode {k + 1} {fp:.1f} Hz\n{kind}-stab. {m.mode_margin[0, k]:.1f} {unit}",
             (phase[i], gain[i]),
@@ -82,10 +91,7 @@ def bode_diagram(point, ax=None):
     ax[1].semilogx(f, np.degrees(np.angle(L)), lw=0.9)
     for deg in (-180, 180):
         ax[1].axhline(deg, color="r", lw=0.6, ls=":")
-    for k in range(m.n_modes):
-        fp = m.peak_frequency_hz[0, k]
-        if not np.isfinite(fp):
-            continue
+    for k, fp, _, _, _ in bending_peaks(m, f):
         ax[0].annotate(
             f"mode {k + 1}", (fp, m.peak_gain_db[0, k]), fontsize=7, xytext=(3, 3), textcoords="offset points"
         )

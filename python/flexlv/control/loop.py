@@ -25,7 +25,8 @@ from typing import Any
 import numpy as np
 
 from flexlv import _core
-from flexlv.control._params import flag, integer, real
+from flexlv._forward import forward
+from flexlv.control._params import flag, integer, optional_real, real
 from flexlv.control.flight_loop import FlightParts, sensor_station
 from flexlv.control.margins import LoopMargins, criteria_or_default
 from flexlv.control.operating_point import OperatingPoint, PlantGuard
@@ -145,6 +146,12 @@ def notch_kind(notch) -> str | None:
     if notch not in _NOTCH_KINDS:
         raise ValueError(f"notch = {notch!r} is out of range; allowed: 'adaptive', 'fixed' or None")
     return notch
+
+
+def notch_hz(name: str, value) -> float | None:
+    """None, or a notch frequency ``name`` [Hz] checked: ``0 < value`` (below Nyquist, as the
+    core checks)."""
+    return optional_real(name, value, lo=0.0, open_lo=True, allowed=f"0 < {name} < fs/2 Hz")
 
 
 def _damping(z, n: int) -> np.ndarray:
@@ -451,34 +458,18 @@ class PitchLoop:
         return FilterChain(rolloff=ro, notch=notch, notches=notches, adaptive=cascade)
 
     # ------------------------------------------------------------ flat settings
-    @property
-    def kp(self) -> float:
-        return self.controller.kp
-
-    @property
-    def kd(self) -> float:
-        return self.controller.kd
-
-    @property
-    def ki(self) -> float:
-        return self.controller.ki
-
-    @property
-    def delay_samples(self) -> int:
-        return self.controller.delay_samples
+    kp: float = forward("controller.kp", "The controller's proportional gain.")
+    kd: float = forward("controller.kd", "The controller's rate gain.")
+    ki: float = forward("controller.ki", "The controller's integral gain.")
+    delay_samples: int = forward("controller.delay_samples", "The controller's delay in samples (0 or 1).")
 
     @property
     def tau(self) -> float | None:
         """The first-order actuator's time constant [s] (None for a second-order actuator)."""
         return self.actuator.tau if isinstance(self.actuator, Actuator) else None
 
-    @property
-    def rate_limit(self) -> float:
-        return self.actuator.rate_limit
-
-    @property
-    def deflection_limit(self) -> float:
-        return self.actuator.deflection_limit
+    rate_limit: float = forward("actuator.rate_limit", "The actuator's rate limit [rad/s].")
+    deflection_limit: float = forward("actuator.deflection_limit", "The actuator's deflection limit [rad].")
 
     @property
     def rolloff_hz(self) -> float | None:
@@ -516,9 +507,7 @@ class PitchLoop:
     def forgetting(self) -> float:
         return float(self.notch_settings.forgetting)  # type: ignore[arg-type]
 
-    @property
-    def force_per_rad(self) -> float:
-        return self.effector.force_per_rad
+    force_per_rad: float = forward("effector.force_per_rad", "The effector's force per radian [N/rad].")
 
     @property
     def x_imu(self) -> float | None:
@@ -715,18 +704,8 @@ class PitchLoop:
         p0 = self._p0(thrust, "thrust")
         notch = notch_kind(notch)
         elastic = flag("elastic", elastic)
-        if notch_frequency is not None:
-            notch_frequency = real(
-                "notch_frequency",
-                notch_frequency,
-                lo=0.0,
-                open_lo=True,
-                allowed="0 < notch_frequency < fs/2 Hz",
-            )
-        if notch_start is not None:
-            notch_start = real(
-                start_name, notch_start, lo=0.0, open_lo=True, allowed=f"0 < {start_name} < fs/2 Hz"
-            )
+        notch_frequency = notch_hz("notch_frequency", notch_frequency)
+        notch_start = notch_hz(start_name, notch_start)
         key = ("point", p0, notch, notch_frequency, notch_start, elastic)
         if key in self._cache:
             return self._cache[key]
@@ -1135,19 +1114,13 @@ class PitchLoop:
         p0s = self._p0_array(p0s)
         notch = notch_kind(notch)
         crit = criteria_or_default(criteria)
-        if notch_frequency is not None:
-            notch_frequency = real(
-                "notch_frequency",
-                notch_frequency,
-                lo=0.0,
-                open_lo=True,
-                allowed="0 < notch_frequency < fs/2 Hz",
-            )
-        elif notch == "adaptive" and self.filters.adaptive is not None:
-            # the cascade frozen at its initial centres, as in :meth:`at`
-            notch_frequency = self.filters.adaptive.f0[0]
-        elif notch is not None and self.notch_f0 is not None:
-            notch_frequency = self.notch_f0
+        notch_frequency = notch_hz("notch_frequency", notch_frequency)
+        if notch_frequency is None and notch is not None:
+            if notch == "adaptive" and self.filters.adaptive is not None:
+                # the cascade frozen at its initial centres, as in :meth:`at`
+                notch_frequency = self.filters.adaptive.f0[0]
+            elif self.notch_f0 is not None:
+                notch_frequency = self.notch_f0
         probe = notch_frequency if notch_frequency is not None else self.fs / 4
         cfg = self._config(notch, probe if notch is not None else None, "notch_frequency")
         dominant = notch is not None and notch_frequency is None

@@ -20,7 +20,6 @@ own modes (rules in the core, docs/theory.md §6.7).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -79,16 +78,27 @@ class FromVehicle:
 FROM_VEHICLE = FromVehicle()
 
 
-def _real_or_vehicle(name: str, value, **kw):
-    return value if value is FROM_VEHICLE else real(name, value, **kw)
-
-
-def _vreal_or_vehicle(name: str, value, **kw):
-    return value if value is FROM_VEHICLE else _validate.real(name, value, **kw)
-
-
 def _set(obj, name: str, value) -> None:
     object.__setattr__(obj, name, value)
+
+
+def _check(
+    obj, field_name: str, label: str, allowed: str, *, vehicle: bool = False, optional: bool = False, **rule
+) -> None:
+    """Set the field ``field_name`` of the frozen part ``obj`` to its value checked by
+    :func:`flexlv.control._params.real` under the name ``label`` with the range ``rule``
+    (``lo``, ``hi``, ``open_lo``, ``open_hi``, ``allow_inf``) and its text ``allowed``. With
+    ``vehicle`` the marker :data:`FROM_VEHICLE` passes unchanged, with ``optional`` None."""
+    value = getattr(obj, field_name)
+    if (vehicle and value is FROM_VEHICLE) or (optional and value is None):
+        return
+    _set(obj, field_name, real(label, value, allowed=allowed, **rule))
+
+
+def _ki_and_delay(obj) -> None:
+    """The integral gain and the computational delay of a controller."""
+    _check(obj, "ki", "ki", "0 <= ki <= 1e6", lo=0.0, hi=1e6)
+    _set(obj, "delay_samples", integer("delay_samples", obj.delay_samples, 0, 1))
 
 
 # ------------------------------------------------------------------------------- controller
@@ -104,10 +114,9 @@ class PDController:
     delay_samples: int = _D.delay_samples
 
     def __post_init__(self):
-        _set(self, "kp", real("kp", self.kp, lo=0.0, hi=1e6, allowed="0 <= kp <= 1e6"))
-        _set(self, "kd", real("kd", self.kd, lo=0.0, hi=1e6, allowed="0 <= kd <= 1e6"))
-        _set(self, "ki", real("ki", self.ki, lo=0.0, hi=1e6, allowed="0 <= ki <= 1e6"))
-        _set(self, "delay_samples", integer("delay_samples", self.delay_samples, 0, 1))
+        _check(self, "kp", "kp", "0 <= kp <= 1e6", lo=0.0, hi=1e6)
+        _check(self, "kd", "kd", "0 <= kd <= 1e6", lo=0.0, hi=1e6)
+        _ki_and_delay(self)
 
 
 @dataclass(frozen=True)
@@ -123,62 +132,35 @@ class BandwidthDesign:
     delay_samples: int = _D.delay_samples
 
     def __post_init__(self):
-        _set(
+        _check(
             self,
             "bandwidth",
-            _real_or_vehicle(
-                "bandwidth",
-                self.bandwidth,
-                lo=0.0,
-                hi=1e3,
-                open_lo=True,
-                open_hi=True,
-                allowed="0 < bandwidth < 1e3 rad/s",
-            ),
+            "bandwidth",
+            "0 < bandwidth < 1e3 rad/s",
+            vehicle=True,
+            lo=0.0,
+            hi=1e3,
+            open_lo=True,
+            open_hi=True,
         )
-        _set(
+        _check(
             self,
             "damping",
-            real(
-                "bandwidth_damping",
-                self.damping,
-                lo=0.0,
-                hi=100.0,
-                open_lo=True,
-                open_hi=True,
-                allowed="0 < bandwidth_damping < 100",
-            ),
+            "bandwidth_damping",
+            "0 < bandwidth_damping < 100",
+            lo=0.0,
+            hi=100.0,
+            open_lo=True,
+            open_hi=True,
         )
-        _set(self, "ki", real("ki", self.ki, lo=0.0, hi=1e6, allowed="0 <= ki <= 1e6"))
-        _set(self, "delay_samples", integer("delay_samples", self.delay_samples, 0, 1))
+        _ki_and_delay(self)
 
 
 # --------------------------------------------------------------------------------- actuator
 def _limits(obj) -> None:
-    _set(
-        obj,
-        "rate_limit",
-        real(
-            "rate_limit",
-            obj.rate_limit,
-            lo=0.0,
-            open_lo=True,
-            allow_inf=True,
-            allowed="0 < rate_limit <= inf rad/s",
-        ),
-    )
-    _set(
-        obj,
-        "deflection_limit",
-        real(
-            "deflection_limit",
-            obj.deflection_limit,
-            lo=0.0,
-            open_lo=True,
-            allow_inf=True,
-            allowed="0 < deflection_limit <= inf rad",
-        ),
-    )
+    """The rate and deflection limits of an actuator (either may be inf)."""
+    for name, unit in (("rate_limit", "rad/s"), ("deflection_limit", "rad")):
+        _check(obj, name, name, f"0 < {name} <= inf {unit}", lo=0.0, open_lo=True, allow_inf=True)
 
 
 @dataclass(frozen=True)
@@ -191,7 +173,7 @@ class Actuator:
     deflection_limit: float = _D.deflection_limit
 
     def __post_init__(self):
-        _set(self, "tau", real("tau", self.tau, lo=1e-6, hi=1e3, allowed="1e-6 <= tau <= 1e3 s"))
+        _check(self, "tau", "tau", "1e-6 <= tau <= 1e3 s", lo=1e-6, hi=1e3)
         _limits(self)
 
     def core_fields(self) -> dict[str, Any]:
@@ -210,16 +192,8 @@ class SecondOrderActuator:
     deflection_limit: float = _D.deflection_limit
 
     def __post_init__(self):
-        _set(
-            self,
-            "frequency",
-            real("frequency", self.frequency, lo=1e-3, hi=1e5, allowed="1e-3 <= frequency <= 1e5 Hz"),
-        )
-        _set(
-            self,
-            "damping",
-            real("damping", self.damping, lo=1e-3, hi=10.0, allowed="1e-3 <= damping <= 10"),
-        )
+        _check(self, "frequency", "frequency", "1e-3 <= frequency <= 1e5 Hz", lo=1e-3, hi=1e5)
+        _check(self, "damping", "damping", "1e-3 <= damping <= 10", lo=1e-3, hi=10.0)
         _limits(self)
 
     def core_fields(self) -> dict[str, Any]:
@@ -242,7 +216,7 @@ class Imu:
     x: float | FromVehicle = FROM_VEHICLE
 
     def __post_init__(self):
-        _set(self, "x", _real_or_vehicle("x_imu", self.x, allowed="0 <= x_imu <= L m"))
+        _check(self, "x", "x_imu", "0 <= x_imu <= L m", vehicle=True)
 
 
 @dataclass(frozen=True)
@@ -255,21 +229,31 @@ class TailForce:
     x: float | FromVehicle = FROM_VEHICLE
 
     def __post_init__(self):
-        _set(
-            self,
-            "force_per_rad",
-            real(
-                "force_per_rad",
-                self.force_per_rad,
-                lo=0.0,
-                hi=1e12,
-                allowed="0 <= force_per_rad <= 1e12 N/rad",
-            ),
-        )
-        _set(self, "x", _real_or_vehicle("x_force", self.x, allowed="0 <= x_force <= L m"))
+        _check(self, "force_per_rad", "force_per_rad", "0 <= force_per_rad <= 1e12 N/rad", lo=0.0, hi=1e12)
+        _check(self, "x", "x_force", "0 <= x_force <= L m", vehicle=True)
 
 
 # ---------------------------------------------------------------------------------- filters
+def _forgetting(obj, label: str) -> None:
+    """The FRLS forgetting factor of an adaptive notch (default: the vehicle's)."""
+    _check(
+        obj,
+        "forgetting",
+        label,
+        "0 < forgetting < 1",
+        vehicle=True,
+        lo=0.0,
+        hi=1.0,
+        open_lo=True,
+        open_hi=True,
+    )
+
+
+def _notch_width(obj, label: str) -> None:
+    """The −3 dB width of a notch (default: the vehicle's)."""
+    _check(obj, "bandwidth", label, "0 < bandwidth < fs/2 Hz", vehicle=True, lo=0.0, open_lo=True)
+
+
 @dataclass(frozen=True)
 class Rolloff:
     """Second-order low-pass structural filter on both channels: corner ``frequency`` [Hz]
@@ -280,29 +264,24 @@ class Rolloff:
     damping: float = _D.rolloff_damping
 
     def __post_init__(self):
-        _set(
+        _check(
             self,
             "frequency",
-            _real_or_vehicle(
-                "rolloff_hz (Rolloff.frequency)",
-                self.frequency,
-                lo=0.0,
-                open_lo=True,
-                allowed="0 < rolloff_hz < fs/2 Hz",
-            ),
+            "rolloff_hz (Rolloff.frequency)",
+            "0 < rolloff_hz < fs/2 Hz",
+            vehicle=True,
+            lo=0.0,
+            open_lo=True,
         )
-        _set(
+        _check(
             self,
             "damping",
-            real(
-                "rolloff_damping",
-                self.damping,
-                lo=0.0,
-                hi=10.0,
-                open_lo=True,
-                open_hi=True,
-                allowed="0 < rolloff_damping < 10",
-            ),
+            "rolloff_damping",
+            "0 < rolloff_damping < 10",
+            lo=0.0,
+            hi=10.0,
+            open_lo=True,
+            open_hi=True,
         )
 
 
@@ -322,45 +301,22 @@ class Estimator:
 
     def __post_init__(self):
         for name in ("band_low", "band_high"):
-            _set(
-                self,
-                name,
-                _real_or_vehicle(
-                    f"estimator_{name}",
-                    getattr(self, name),
-                    lo=0.0,
-                    open_lo=True,
-                    allowed=f"0 < estimator_{name} < fs/2 Hz",
-                ),
-            )
-        if self.highpass is not None:
-            _set(
-                self,
-                "highpass",
-                _real_or_vehicle(
-                    "estimator_highpass",
-                    self.highpass,
-                    lo=0.0,
-                    open_lo=True,
-                    allowed="0 < estimator_highpass < fs/2 Hz, or None",
-                ),
-            )
-        _set(
+            label = f"estimator_{name}"
+            _check(self, name, label, f"0 < {label} < fs/2 Hz", vehicle=True, lo=0.0, open_lo=True)
+        _check(
             self,
-            "observer",
-            real(
-                "estimator_observer",
-                self.observer,
-                lo=0.0,
-                open_lo=True,
-                allowed="0 < estimator_observer < fs/20 Hz",
-            ),
+            "highpass",
+            "estimator_highpass",
+            "0 < estimator_highpass < fs/2 Hz, or None",
+            vehicle=True,
+            optional=True,
+            lo=0.0,
+            open_lo=True,
         )
-        _set(
-            self,
-            "hold_level",
-            real("estimator_hold_level", self.hold_level, lo=0.0, allowed="0 <= hold_level"),
+        _check(
+            self, "observer", "estimator_observer", "0 < estimator_observer < fs/20 Hz", lo=0.0, open_lo=True
         )
+        _check(self, "hold_level", "estimator_hold_level", "0 <= hold_level", lo=0.0)
         lo, hi = self.band_low, self.band_high
         if isinstance(lo, float) and isinstance(hi, float) and not lo < hi:
             raise ValueError(
@@ -387,42 +343,11 @@ class Notch:
     estimator: Estimator = field(default_factory=Estimator)
 
     def __post_init__(self):
-        _set(
-            self,
-            "bandwidth",
-            _real_or_vehicle(
-                "notch_bandwidth",
-                self.bandwidth,
-                lo=0.0,
-                open_lo=True,
-                allowed="0 < notch_bandwidth < fs/2 Hz",
-            ),
-        )
-        _set(
-            self,
-            "f0",
-            _real_or_vehicle("notch_f0", self.f0, lo=0.0, open_lo=True, allowed="0 < notch_f0 < fs/2 Hz"),
-        )
-        _set(
-            self,
-            "forgetting",
-            _real_or_vehicle(
-                "forgetting",
-                self.forgetting,
-                lo=0.0,
-                hi=1.0,
-                open_lo=True,
-                open_hi=True,
-                allowed="0 < forgetting < 1",
-            ),
-        )
-        _set(
-            self,
-            "start_factor",
-            real(
-                "notch_start_factor", self.start_factor, lo=0.1, hi=10.0, allowed="0.1 <= start_factor <= 10"
-            ),
-        )
+        for name in ("bandwidth", "f0"):
+            label = f"notch_{name}"
+            _check(self, name, label, f"0 < {label} < fs/2 Hz", vehicle=True, lo=0.0, open_lo=True)
+        _forgetting(self, "forgetting")
+        _check(self, "start_factor", "notch_start_factor", "0.1 <= start_factor <= 10", lo=0.1, hi=10.0)
         if not isinstance(self.estimator, Estimator):
             raise TypeError(f"estimator must be an Estimator, got {type(self.estimator).__name__}")
 
@@ -438,22 +363,8 @@ class FixedNotch:
     bandwidth: float | FromVehicle = FROM_VEHICLE
 
     def __post_init__(self):
-        _set(
-            self,
-            "f0",
-            _validate.real("FixedNotch.f0", self.f0, lo=0.0, open_lo=True, allowed="0 < f0 < fs/2 Hz"),
-        )
-        _set(
-            self,
-            "bandwidth",
-            _vreal_or_vehicle(
-                "FixedNotch.bandwidth",
-                self.bandwidth,
-                lo=0.0,
-                open_lo=True,
-                allowed="0 < bandwidth < fs/2 Hz",
-            ),
-        )
+        _check(self, "f0", "FixedNotch.f0", "0 < f0 < fs/2 Hz", lo=0.0, open_lo=True)
+        _notch_width(self, "FixedNotch.bandwidth")
 
 
 @dataclass(frozen=True)
@@ -490,41 +401,16 @@ class AdaptiveCascade:
                 f"{MAX_ADAPTIVE_SECTIONS} sections"
             )
         _set(self, "f0", f0)
-        _set(
+        _notch_width(self, "AdaptiveCascade.bandwidth")
+        _check(
             self,
-            "bandwidth",
-            _vreal_or_vehicle(
-                "AdaptiveCascade.bandwidth",
-                self.bandwidth,
-                lo=0.0,
-                open_lo=True,
-                allowed="0 < bandwidth < fs/2 Hz",
-            ),
+            "min_separation",
+            "AdaptiveCascade.min_separation",
+            "0 <= min_separation < fs/2 Hz, or None",
+            optional=True,
+            lo=0.0,
         )
-        if self.min_separation is not None:
-            _set(
-                self,
-                "min_separation",
-                _validate.real(
-                    "AdaptiveCascade.min_separation",
-                    self.min_separation,
-                    lo=0.0,
-                    allowed="0 <= min_separation < fs/2 Hz, or None",
-                ),
-            )
-        _set(
-            self,
-            "forgetting",
-            _vreal_or_vehicle(
-                "AdaptiveCascade.forgetting",
-                self.forgetting,
-                lo=0.0,
-                hi=1.0,
-                open_lo=True,
-                open_hi=True,
-                allowed="0 < forgetting < 1",
-            ),
-        )
+        _forgetting(self, "AdaptiveCascade.forgetting")
         check_part("AdaptiveCascade.estimator", self.estimator, (Estimator,))
 
 
@@ -602,6 +488,3 @@ def check_part(name: str, value, types: tuple, allow_none: bool = False):
         allowed = " or ".join(t.__name__ for t in types) + (" or None" if allow_none else "")
         raise TypeError(f"{name} must be a {allowed}, got {type(value).__name__} {value!r}")
     return value
-
-
-_ = math  # noqa: F841 - kept for numeric helpers of the parts

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from flexlv.control._params import axes, real
+from flexlv.control._params import axes, finish_axes, real
 
 __all__ = [
     "LoopResponse",
@@ -160,10 +160,7 @@ class LoopResponse:
         if self.bending_frequency is not None:
             ax[2].axhline(self.bending_frequency, color="k", ls="--", lw=0.6)
         ax[2].set_ylabel("notch / FRLS [Hz]")
-        ax[2].set_xlabel("time [s]")
-        for a in ax:
-            a.grid(True, alpha=0.3)
-        ax[0].legend(loc="upper right", fontsize=8)
+        finish_axes(ax, "time [s]", legend=ax[:1], loc="upper right", fontsize=8)
         ax[0].set_title(f"P0 = {self.p0:.4g} N")
         return ax
 
@@ -263,11 +260,7 @@ class LinearAnalysis:
         ax[0].set_ylabel("worst bending growth rate [1/s]")
         ax[1].plot(self.p0, self.frequency, label=lab)
         ax[1].set_ylabel("its frequency [Hz]")
-        ax[1].set_xlabel("P0 [N]")
-        for a in ax:
-            a.grid(True, alpha=0.3)
-        ax[0].legend(fontsize=8)
-        return ax
+        return finish_axes(ax, "P0 [N]", legend=ax[:1], fontsize=8)
 
 
 def worst_bending(e: LoopEigenvalues, min_frequency: float) -> tuple[float, float]:

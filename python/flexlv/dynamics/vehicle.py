@@ -43,6 +43,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from flexlv import _core
+from flexlv._forward import forward
 from flexlv._validate import count, quote, real, real_array
 from flexlv.dynamics.modal import ElasticModel
 from flexlv.structure.critical import CriticalThrust
@@ -410,35 +411,18 @@ class Vehicle:
         return Vehicle(**args)
 
     # -- scales ---------------------------------------------------------------------------------
-    @property
-    def length(self) -> float:
-        """Total length L, m."""
-        return self._structure.length
-
-    @property
-    def mass(self) -> float:
-        """Total mass (segments and point masses), kg."""
-        return self._structure.mass
-
-    @property
-    def ei_ref(self) -> float:
-        """Reference bending stiffness (length-weighted mean over the segments), N m^2."""
-        return self._structure.ei_ref
-
-    @property
-    def mass_per_length(self) -> float:
-        """Reference mass per length (length-weighted mean over the segments), kg/m."""
-        return self._structure.m_ref
-
-    @property
-    def time_scale(self) -> float:
-        """tau = sqrt(m_ref L^4 / EI_ref), s: ``t = tau * t_bar``."""
-        return self._structure.time_scale
-
-    @property
-    def force_scale(self) -> float:
-        """EI_ref / L^2, N: ``P0 = force_scale * P0_bar``."""
-        return self._structure.force_scale
+    length: float = forward("_structure.length", "Total length L, m.")
+    mass: float = forward("_structure.mass", "Total mass (segments and point masses), kg.")
+    ei_ref: float = forward(
+        "_structure.ei_ref", "Reference bending stiffness (length-weighted mean over the segments), N m^2."
+    )
+    mass_per_length: float = forward(
+        "_structure.m_ref", "Reference mass per length (length-weighted mean over the segments), kg/m."
+    )
+    time_scale: float = forward(
+        "_structure.time_scale", "tau = sqrt(m_ref L^4 / EI_ref), s: ``t = tau * t_bar``."
+    )
+    force_scale: float = forward("_structure.force_scale", "EI_ref / L^2, N: ``P0 = force_scale * P0_bar``.")
 
     @property
     def thrust_limit(self) -> float:

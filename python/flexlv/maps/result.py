@@ -394,7 +394,7 @@ class StabilityMap:
             raise flexlv.ConvergenceError(f"point {idx} failed: {self.error[idx]}")
         modes = (int(self.modes[idx][0]), int(self.modes[idx][1]))
         if self.paper:
-            from flexlv.structure.beam import CriticalForce
+            from flexlv.structure.critical import CriticalForce
 
             freq = float(self.frequency[idx]) if kind == "flutter" else 0.0
             return CriticalForce(

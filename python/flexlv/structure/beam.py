@@ -28,28 +28,15 @@ import numpy as np
 from flexlv import _core
 from flexlv._validate import count, quote, real, real_array
 from flexlv.dynamics.vehicle import Joint, Segment, Vehicle
-from flexlv.structure.convergence import Convergence
-from flexlv.structure.critical import CriticalForce, CriticalThrust
-from flexlv.structure.modes import Modes
+from flexlv.structure.critical import CriticalThrust
 from flexlv.structure.ritz import (
     DEFAULT_P0_MAX,
     MAX_MODES,
-    MAX_SWEEP_POINTS,
     RitzModel,
     monitored,
 )
 
-__all__ = [
-    "JointedBeam",
-    "Modes",
-    "RitzModel",
-    "CriticalForce",
-    "CriticalThrust",
-    "FrequencySweep",
-    "Convergence",
-    "critical_force_points",
-    "MAX_SWEEP_POINTS",
-]
+__all__ = ["JointedBeam", "FrequencySweep", "critical_force_points"]
 
 
 @dataclass(frozen=True)

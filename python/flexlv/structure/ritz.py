@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from flexlv import _core
+from flexlv._forward import forward
 from flexlv._validate import count, real, real_array
 from flexlv.structure.critical import CriticalThrust
 from flexlv.structure.modes import Modes
@@ -109,40 +110,17 @@ class RitzModel:
         m = self._core.modes
         return Modes(lam=m.lam, _core=m)
 
-    @functools.cached_property
-    def mass(self) -> np.ndarray:
-        """Mass matrix ``M``."""
-        return self._core.mass
-
-    @functools.cached_property
-    def k0(self) -> np.ndarray:
-        """Elastic stiffness ``K0`` (bending and joint springs)."""
-        return self._core.k0
-
-    @functools.cached_property
-    def g(self) -> np.ndarray:
-        """Geometric stiffness ``G`` of the axial load per unit thrust."""
-        return self._core.g
-
-    @functools.cached_property
-    def f(self) -> np.ndarray:
-        """Follower-force matrix ``F_ij = phi_i(1) phi_j'(1)``."""
-        return self._core.f
-
-    @functools.cached_property
-    def c_joint(self) -> np.ndarray:
-        """Joint dashpot damping matrix (non-dimensional time)."""
-        return self._core.c_joint
-
-    @property
-    def n(self) -> int:
-        """Number of Ritz modes N."""
-        return self._core.n
-
-    @property
-    def omega1(self) -> float:
-        """Reference frequency ``omega_1(0) = lam_1**2``."""
-        return self._core.omega1
+    mass: np.ndarray = forward("_core.mass", "Mass matrix ``M``.", cached=True)
+    k0: np.ndarray = forward("_core.k0", "Elastic stiffness ``K0`` (bending and joint springs).", cached=True)
+    g: np.ndarray = forward(
+        "_core.g", "Geometric stiffness ``G`` of the axial load per unit thrust.", cached=True
+    )
+    f: np.ndarray = forward("_core.f", "Follower-force matrix ``F_ij = phi_i(1) phi_j'(1)``.", cached=True)
+    c_joint: np.ndarray = forward(
+        "_core.c_joint", "Joint dashpot damping matrix (non-dimensional time).", cached=True
+    )
+    n: int = forward("_core.n", "Number of Ritz modes N.")
+    omega1: float = forward("_core.omega1", "Reference frequency ``omega_1(0) = lam_1**2``.")
 
     def stiffness(self, p0: float) -> np.ndarray:
         """``K(P0) = K0 - P0 G + P0 F`` (non-symmetric), ``|p0| <= P0_LIMIT``."""

@@ -30,6 +30,8 @@ from pathlib import Path
 
 import numpy as np
 
+from flexlv.control._params import finish_axes
+from flexlv.control.frequency import bending_peaks, response_grid
 from flexlv.control.loop import PitchLoop
 from flexlv.control.response import bending_band
 from flexlv.study import figure_data
@@ -96,9 +98,7 @@ def figures_closed_loop(out_dir, loop: PitchLoop | None = None, t_end: float = 6
     ax[1].axhline(math.degrees(loop.deflection_limit), color="r", ls="--", lw=0.6)
     ax[1].axhline(-math.degrees(loop.deflection_limit), color="r", ls="--", lw=0.6)
     ax[1].set_ylabel("actuator δp [deg]")
-    ax[1].set_xlabel("time [s]")
-    for a in ax:
-        a.grid(True, alpha=0.3)
+    finish_axes(ax, "time [s]", legend=())
     files["fig13"] = _save(fig, out / "fig13_overcritical.png")
 
     # Fig. 14: frequency estimate
@@ -117,11 +117,8 @@ def figures_closed_loop(out_dir, loop: PitchLoop | None = None, t_end: float = 6
         ax[1].plot(r.time, np.degrees(bending_band(r.delta, r.fs)), lw=0.7, label=lab)
     ax[0].set_ylabel("actuator δp [deg]")
     ax[1].set_ylabel("bending band of δp [deg]")
-    ax[1].set_xlabel("time [s]")
     ax[0].set_title(f"Fig. 15 — actuator, P0 = {p0:.2f} EI/L²")
-    for a in ax:
-        a.grid(True, alpha=0.3)
-        a.legend(fontsize=8)
+    finish_axes(ax, "time [s]", fontsize=8)
     files["fig15"] = _save(fig, out / "fig15_actuator.png")
 
     # Fig. 16: IMU slope with / without
@@ -322,11 +319,7 @@ def plot_nichols(ax, loop, p0: float, notch: str | None, m) -> None:
     [−360°, 0°) (one critical point, −180° at 0 dB), each bending peak marked and labelled in a
     column to the right of the axes (labels ordered by gain, so they never overprint);
     ``m``: ``loop.margins([p0], notch)``."""
-    nyq = loop.fs / 2
-    peaks = [
-        float(m.peak_frequency_hz[0, k]) for k in range(m.n_modes) if np.isfinite(m.peak_frequency_hz[0, k])
-    ]
-    f = np.unique(np.concatenate([np.geomspace(1e-3, nyq * (1 - 1e-9), 4000), peaks]))
+    f = response_grid(loop, m)
     nf = None if m.notch is None else float(m.notch_frequency[0])
     L = loop.frequency_response(p0, f, notch=m.notch, notch_frequency=nf)
     ok = np.isfinite(L) & (L != 0)
@@ -338,13 +331,7 @@ def plot_nichols(ax, loop, p0: float, notch: str | None, m) -> None:
     ax.set_xlim(-360.0, 0.0)
     ax.set_xticks(np.arange(-360.0, 1.0, 45.0))
     marks = []
-    for k in range(m.n_modes):
-        fp = m.peak_frequency_hz[0, k]
-        if not np.isfinite(fp):
-            continue
-        i = int(np.argmin(np.abs(f - fp)))
-        kind = "phase" if m.phase_stabilised[0, k] else "gain"
-        unit = "deg" if kind == "phase" else "dB"
+    for k, fp, i, kind, unit in bending_peaks(m, f):
         text = f"mode {k + 1}, {fp:.1f} Hz: {kind}-stabilised, {m.mode_margin[0, k]:.1f} {unit}"
         marks.append((gain[i], phase[i], text))
     marks.sort(key=lambda x: -x[0])
