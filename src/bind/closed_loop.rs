@@ -20,6 +20,8 @@ use numpy::{
 };
 use pyo3::prelude::*;
 
+use super::fields::py_getters;
+use super::na_matrix;
 use crate::{CoreErrorPy, PyCoreResult};
 
 /// The structural filters of one channel (docs/theory.md Eq. 6.26): a roll-off (`rolloff_hz`
@@ -615,8 +617,24 @@ pub struct PyAirframe {
     pub(crate) core: Airframe,
 }
 
-#[pymethods]
-impl PyAirframe {
+py_getters! {
+    PyAirframe as "Airframe" (self, py) {
+        n_states: usize = self.core.dim();
+        a: Bound<'py, PyArray2<f64>> = na_matrix(py, &self.core.a);
+        b: Bound<'py, PyArray1<f64>> = self.core.b.to_pyarray(py);
+        c_attitude: Bound<'py, PyArray1<f64>> = self.core.c_attitude.to_pyarray(py);
+        c_rate: Bound<'py, PyArray1<f64>> = self.core.c_rate.to_pyarray(py);
+        c_theta: Bound<'py, PyArray1<f64>> = self.core.c_theta.to_pyarray(py);
+        c_slope: Bound<'py, PyArray1<f64>> = self.core.c_slope.to_pyarray(py);
+        c_deflection: Bound<'py, PyArray1<f64>> = self.core.c_deflection.to_pyarray(py);
+        /// `(frequency Hz, damping ratio)` of every structural mode
+        modes: PyCoreResult<Vec<(f64, f64)>> = Ok(self.core.modes()?);
+        /// `"rigid_elastic"` (the paper's layout `[θ, q, x3, η…, η̇…]`) or `"general"`
+        layout: &'static str = match self.core.layout {
+            Layout::RigidElastic { .. } => "rigid_elastic",
+            Layout::General => "general",
+        };
+    }
     #[new]
     #[pyo3(signature = (a, b, c_attitude, c_rate, *, c_theta=None, c_slope=None,
         c_deflection=None, modes=None))]
@@ -673,60 +691,12 @@ impl PyAirframe {
         })
     }
 
-    #[getter]
-    fn n_states(&self) -> usize {
-        self.core.dim()
-    }
-    #[getter]
-    fn a<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let n = self.core.dim();
-        let v: Vec<f64> = (0..n * n).map(|q| self.core.a[(q / n, q % n)]).collect();
-        PyArray1::from_vec(py, v).reshape([n, n])
-    }
-    #[getter]
-    fn b<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        self.core.b.to_pyarray(py)
-    }
-    #[getter]
-    fn c_attitude<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        self.core.c_attitude.to_pyarray(py)
-    }
-    #[getter]
-    fn c_rate<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        self.core.c_rate.to_pyarray(py)
-    }
-    #[getter]
-    fn c_theta<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        self.core.c_theta.to_pyarray(py)
-    }
-    #[getter]
-    fn c_slope<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        self.core.c_slope.to_pyarray(py)
-    }
-    #[getter]
-    fn c_deflection<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        self.core.c_deflection.to_pyarray(py)
-    }
-    /// `(frequency Hz, damping ratio)` of every structural mode
-    #[getter]
-    fn modes(&self) -> PyCoreResult<Vec<(f64, f64)>> {
-        Ok(self.core.modes()?)
-    }
-    /// `"rigid_elastic"` (the paper's layout `[θ, q, x3, η…, η̇…]`) or `"general"`
-    #[getter]
-    fn layout(&self) -> &'static str {
-        match self.core.layout {
-            Layout::RigidElastic { .. } => "rigid_elastic",
-            Layout::General => "general",
-        }
-    }
-
-    fn __repr__(&self) -> String {
+    fn __repr__(&self, py: Python<'_>) -> String {
         format!(
             "Airframe({} states, {} modes, layout={})",
             self.core.dim(),
             self.core.modes().map_or(0, |m| m.len()),
-            self.layout()
+            self.layout(py)
         )
     }
 }
@@ -1044,11 +1014,10 @@ fn loop_continuous_plant<'py>(
     )
     .map_err(CoreErrorPy)?;
     let n = p.dim();
-    let a: Vec<f64> = (0..n * n).map(|q| p.a[(q / n, q % n)]).collect();
     let mut c = p.c_theta.clone();
     c.extend_from_slice(&p.c_rate);
     Ok((
-        PyArray1::from_vec(py, a).reshape([n, n])?,
+        na_matrix(py, &p.a),
         PyArray1::from_vec(py, p.b.clone()).reshape([n, 1])?,
         PyArray1::from_vec(py, c).reshape([2, n])?,
         p.actuator_states,
@@ -1103,15 +1072,15 @@ fn margin_table(
     Ok(PyMarginTable {
         stable: b1(&|r| r.stable),
         spectral_radius: v1(&|r| r.spectral_radius),
-        gain_margin_db: v1(&|r| r.gain_margin_db),
-        gain_margin_hz: v1(&|r| r.gain_margin_hz),
-        lower_gain_margin_db: v1(&|r| r.lower_gain_margin_db),
-        lower_gain_margin_hz: v1(&|r| r.lower_gain_margin_hz),
-        phase_margin_deg: v1(&|r| r.phase_margin_deg),
-        crossover_hz: v1(&|r| r.crossover_hz),
-        delay_margin_s: v1(&|r| r.delay_margin_s),
-        rigid_band_hz: v1(&|r| r.rigid_band_hz),
-        rigid_meets_criteria: b1(&|r| r.rigid_meets_criteria),
+        gain_margin_db: v1(&|r| r.rigid.gain_margin_db),
+        gain_margin_hz: v1(&|r| r.rigid.gain_margin_hz),
+        lower_gain_margin_db: v1(&|r| r.rigid.lower_gain_margin_db),
+        lower_gain_margin_hz: v1(&|r| r.rigid.lower_gain_margin_hz),
+        phase_margin_deg: v1(&|r| r.rigid.phase_margin_deg),
+        crossover_hz: v1(&|r| r.rigid.crossover_hz),
+        delay_margin_s: v1(&|r| r.rigid.delay_margin_s),
+        rigid_band_hz: v1(&|r| r.rigid.rigid_band_hz),
+        rigid_meets_criteria: b1(&|r| r.rigid.rigid_meets_criteria),
         mode_frequency_hz: v2(&|x| x.frequency_hz)?,
         mode_alias_hz: v2(&|x| x.alias_hz)?,
         peak_frequency_hz: v2(&|x| x.peak_frequency_hz)?,

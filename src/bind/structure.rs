@@ -369,15 +369,22 @@ pub(crate) fn options(
 }
 
 /// The search results `cs` of `vehicle` in SI (ω1(0) from the roots of each N).
-fn in_si(
+/// The critical searches `search` on the structure's vehicle (interruptible), in SI.
+fn searched_in_si(
     py: Python<'_>,
-    vehicle: &Vehicle,
-    cs: Vec<stability::Critical>,
-) -> PyCoreResult<Vec<PyCriticalThrust>> {
-    let lam1 = py.detach(|| vehicle.roots(1))?[0];
+    structure: &PyVehicleStructure,
+    search: impl FnOnce(
+            &Vehicle,
+            &flexlv_core::parallel::Cancel,
+        ) -> flexlv_core::CoreResult<Vec<stability::Critical>>
+        + Send,
+) -> PyResult<Vec<PyCriticalThrust>> {
+    let v = structure.inner.clone();
+    let cs = super::interruptible_all(py, |cancel| search(&v, cancel))?;
+    let lam1 = py.detach(|| v.roots(1)).map_err(CoreErrorPy)?[0];
     Ok(cs
         .iter()
-        .map(|c| vehicle.critical_thrust_of(c, lam1 * lam1).into())
+        .map(|c| v.critical_thrust_of(c, lam1 * lam1).into())
         .collect())
 }
 
@@ -394,11 +401,9 @@ fn convergence(
     rel_tol: f64,
 ) -> PyResult<Vec<PyCriticalThrust>> {
     let o = options(n_monitor, damping.map(|z| vec![z]), p0_max, rel_tol);
-    let v = structure.inner.clone();
-    let cs = super::interruptible_all(py, |cancel| {
-        stability::convergence_until(&v, &ns, &o, cancel)
-    })?;
-    Ok(in_si(py, &v, cs)?)
+    searched_in_si(py, structure, |v, cancel| {
+        stability::convergence_until(v, &ns, &o, cancel)
+    })
 }
 
 /// Converged P0cr: N = 8, 12, … until successive values agree to `rtol`.
@@ -416,11 +421,9 @@ fn converged_critical_force(
     rel_tol: f64,
 ) -> PyResult<Vec<PyCriticalThrust>> {
     let o = options(n_monitor, damping.map(|z| vec![z]), p0_max, rel_tol);
-    let v = structure.inner.clone();
-    let cs = super::interruptible_all(py, |cancel| {
-        stability::converged_critical_force_until(&v, &o, rtol, n_max, cancel)
-    })?;
-    Ok(in_si(py, &v, cs)?)
+    searched_in_si(py, structure, |v, cancel| {
+        stability::converged_critical_force_until(v, &o, rtol, n_max, cancel)
+    })
 }
 
 /// P0cr of many jointed beams in parallel (rayon, GIL released; safe in forked children).

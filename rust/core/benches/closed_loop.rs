@@ -4,8 +4,6 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use flexlv_core::closed_loop::{
     analyse, AdaptiveNotchConfig, Airframe, ClosedLoop, ElasticModel, LoopConfig, NotchMode,
 };
-use flexlv_core::pitch::{Actuator, Biquad, Controller, RigidPitch};
-use flexlv_core::vehicle::VehicleRitz;
 use std::hint::black_box;
 
 mod common;
@@ -14,34 +12,16 @@ mod paper;
 use common::ThreadCpuTime;
 
 fn setup() -> (LoopConfig, ElasticModel) {
-    // the paper's vehicle in SI at P0 = 102 EI/L², IMU at 0.04 L, force at the tail
-    let (v, l) = (paper::paper(), paper::L);
-    let ritz = VehicleRitz::new(&v, 8).unwrap();
-    let el = v
-        .elastic_model(&ritz, 102.0 * v.force_scale(), &[0.005; 8], 0.04 * l, l)
-        .unwrap();
-    let rigid = RigidPitch::default();
-    let fs = 1000.0;
+    // the paper's vehicle in SI at P0 = 102 EI/L², its loop with the adaptive notch
+    let el = paper::elastic(&paper::paper(), 102.0, 8);
+    let base = paper::paper_loop();
     let cfg = LoopConfig {
-        fs,
-        rigid,
-        actuator: Actuator::new(0.005, 0.349, 0.0873).unwrap(),
-        controller: Controller::pd_for_bandwidth(&rigid, 5.0, 0.7).unwrap(),
-        force_per_rad: 2.0e5,
-        rolloff: Some(Biquad::lowpass(50.0, std::f64::consts::FRAC_1_SQRT_2, fs).unwrap()),
         notch: NotchMode::Adaptive(AdaptiveNotchConfig {
             f_min: 20.0,
             f_max: 400.0,
-            ..AdaptiveNotchConfig::new(fs, 57.0, 8.0)
+            ..AdaptiveNotchConfig::new(base.fs, 57.0, 8.0)
         }),
-        channels: None,
-        estimator_prefilter: Some(
-            Biquad::highpass(20.0, std::f64::consts::FRAC_1_SQRT_2, fs).unwrap(),
-        ),
-        observer_hz: 2.0,
-        delay_samples: 1,
-        divergence_bound: 0.1,
-        rate_substeps: 16,
+        ..base
     };
     (cfg, el)
 }

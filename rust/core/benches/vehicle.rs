@@ -4,70 +4,12 @@
 //! 6 point masses.
 use criterion::{criterion_group, criterion_main, Criterion};
 use flexlv_core::stability::{critical_force, CriticalOptions};
-use flexlv_core::vehicle::{Factorisation, Joint, PointMass, Segment, Vehicle, VehicleRitz};
+use flexlv_core::vehicle::{Factorisation, Vehicle, VehicleRitz};
 use std::hint::black_box;
 
-fn seg(length: f64, ei: f64, mass_per_length: f64) -> Segment {
-    Segment {
-        length,
-        ei,
-        mass_per_length,
-        shear_stiffness: f64::INFINITY,
-        rotary_inertia: 0.0,
-    }
-}
-
-fn joint(kr: f64, ks: f64) -> Joint {
-    Joint {
-        kr,
-        ks,
-        cr: 0.0,
-        cs: 0.0,
-    }
-}
-
-fn pm(x: f64, mass: f64, inertia: f64) -> PointMass {
-    PointMass { x, mass, inertia }
-}
-
-/// The paper's vehicle in SI (as `flexlv.Vehicle.paper_example()`).
-fn paper() -> Vehicle {
-    let (ei, m, l) = (8.1997e10, 1500.0, 20.0);
-    Vehicle::new(
-        &[seg(4.0, ei, m), seg(16.0, ei, m)],
-        &[joint(3000.0 * ei / l, 3000.0 * ei / l.powi(3))],
-        &[],
-    )
-    .unwrap()
-}
-
-/// The 5-segment vehicle of benches/bench_vehicle.py.
-fn five_segment() -> Vehicle {
-    Vehicle::new(
-        &[
-            seg(3.0, 2e9, 300.0),
-            seg(5.0, 6e9, 700.0),
-            seg(6.0, 1.2e10, 1200.0),
-            seg(8.0, 2.5e10, 2000.0),
-            seg(6.0, 3e10, 2400.0),
-        ],
-        &[
-            joint(5e8, 4e9),
-            joint(9e8, 8e9),
-            joint(2e9, 1.5e10),
-            joint(4e9, 3e10),
-        ],
-        &[
-            pm(0.8, 500.0, 40.0),
-            pm(3.0, 300.0, 20.0),
-            pm(8.0, 900.0, 90.0),
-            pm(14.0, 1200.0, 150.0),
-            pm(22.0, 1500.0, 200.0),
-            pm(28.0, 3000.0, 600.0),
-        ],
-    )
-    .unwrap()
-}
+#[path = "../tests/common/paper.rs"]
+mod vehicles;
+use vehicles::{five_segment, paper};
 
 fn vehicle(c: &mut Criterion) {
     let n = 8;

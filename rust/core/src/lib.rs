@@ -40,6 +40,14 @@ pub mod stability;
 #[cfg(feature = "std")]
 pub mod vehicle;
 
+// The unit tests build the vehicles of the integration tests and the benches from the same file,
+// which names the crate as its users do.
+#[cfg(all(test, feature = "std"))]
+extern crate self as flexlv_core;
+#[cfg(all(test, feature = "std"))]
+#[path = "../tests/common/paper.rs"]
+pub(crate) mod test_vehicles;
+
 pub use error::{Compact, CoreError, CoreResult};
 
 /// Re-exported so that users (and the binding) name the same matrix types.

@@ -6,8 +6,7 @@ use flexlv_core::closed_loop::{
     analyse, simulate, AdaptiveNotchConfig, Airframe, ClosedLoop, ElasticModel, LoopConfig,
     NotchMode,
 };
-use flexlv_core::pitch::{Actuator, ActuatorDynamics, Biquad, Controller, RigidPitch};
-use flexlv_core::vehicle::VehicleRitz;
+use flexlv_core::pitch::{Actuator, ActuatorDynamics, Controller, RigidPitch};
 use flexlv_core::CoreError;
 
 #[path = "common/counting.rs"]
@@ -21,31 +20,16 @@ const FS: f64 = 1000.0;
 /// The paper's vehicle in SI (L1 = 4 m, L2 = 16 m, EI = 8.1997e10 N m², 1500 kg/m,
 /// kr = ks·L² = 3000 EI/L) under `p0` in units of EI/L², IMU at 0.04 L, force at the tail.
 fn elastic(p0: f64, n: usize) -> ElasticModel {
-    let v = paper::paper();
-    let ritz = VehicleRitz::new(&v, n).unwrap();
-    let l = paper::L;
-    v.elastic_model(&ritz, p0 * v.force_scale(), &vec![0.005; n], 0.04 * l, l)
-        .unwrap()
+    paper::elastic(&paper::paper(), p0, n)
 }
 
+/// The paper's loop with `notch`, the actuator's rate and deflection limits, a 0.5 Hz observer.
 fn config(notch: NotchMode, rate: f64, defl: f64) -> LoopConfig {
-    let rigid = RigidPitch::default();
     LoopConfig {
-        fs: FS,
-        rigid,
         actuator: Actuator::new(0.005, rate, defl).unwrap(),
-        controller: Controller::pd_for_bandwidth(&rigid, 5.0, 0.7).unwrap(),
-        force_per_rad: 2.0e5,
-        rolloff: Some(Biquad::lowpass(50.0, std::f64::consts::FRAC_1_SQRT_2, FS).unwrap()),
         notch,
-        channels: None,
-        estimator_prefilter: Some(
-            Biquad::highpass(20.0, std::f64::consts::FRAC_1_SQRT_2, FS).unwrap(),
-        ),
         observer_hz: 0.5,
-        delay_samples: 1,
-        divergence_bound: 0.1,
-        rate_substeps: 16,
+        ..paper::paper_loop()
     }
 }
 
@@ -383,9 +367,10 @@ fn a_general_airframe_gives_the_paper_loop() {
     );
     // the structured transfer (paper) and the state space (general) agree to ~1e-7
     let close = |a: f64, b: f64| a == b || (a - b).abs() < 1e-5;
-    assert!(close(mp.phase_margin_deg, mg.phase_margin_deg));
-    assert!(close(mp.gain_margin_db, mg.gain_margin_db), "{mp:?} {mg:?}");
-    assert!(close(mp.lower_gain_margin_db, mg.lower_gain_margin_db));
+    let (rp, rg) = (mp.rigid, mg.rigid);
+    assert!(close(rp.phase_margin_deg, rg.phase_margin_deg));
+    assert!(close(rp.gain_margin_db, rg.gain_margin_db), "{mp:?} {mg:?}");
+    assert!(close(rp.lower_gain_margin_db, rg.lower_gain_margin_db));
     for (a, b) in mp.modes.iter().zip(&mg.modes) {
         assert!(close(a.peak_gain_db, b.peak_gain_db));
     }

@@ -206,18 +206,7 @@ fn random_vehicles_have_orthonormal_modes_and_consistent_counts() {
                 worst_k = worst_k.max((r.k0[(i, j)] - ke).abs() / scale);
             }
         }
-        for (k, &x) in lam.iter().enumerate() {
-            assert_eq!(
-                v.count_below(x * (1.0 - 1e-7)).unwrap(),
-                k,
-                "seed {seed} below root {k}"
-            );
-            assert_eq!(
-                v.count_below(x * (1.0 + 1e-7)).unwrap(),
-                k + 1,
-                "seed {seed} above root {k}"
-            );
-        }
+        paper::assert_counted(&v, lam, 1e-7, &format!("seed {seed}"));
     }
     eprintln!(
         "random vehicles: max |M - I| = {worst_m:e}, max |K0 - diag w^2| / w^2 = {worst_k:e}"

@@ -145,24 +145,8 @@ pub struct LoopMargins {
     pub stable: bool,
     /// max |z| of the closed loop
     pub spectral_radius: f64,
-    /// upper rigid gain margin [dB] (+inf: no phase crossover with |L| < 1 in the rigid band)
-    pub gain_margin_db: f64,
-    /// its frequency [Hz] (NaN: none)
-    pub gain_margin_hz: f64,
-    /// lower rigid gain margin [dB], ≤ 0 (−inf: none)
-    pub lower_gain_margin_db: f64,
-    /// its frequency [Hz] (NaN: none)
-    pub lower_gain_margin_hz: f64,
-    /// rigid phase margin [deg] (NaN: no gain crossover in the rigid band)
-    pub phase_margin_deg: f64,
-    /// the rigid gain crossover [Hz] (NaN: none)
-    pub crossover_hz: f64,
-    /// delay margin PM/(2π f_c) [s] (0 if PM ≤ 0, NaN without a crossover)
-    pub delay_margin_s: f64,
-    /// upper end of the rigid band [Hz]
-    pub rigid_band_hz: f64,
-    /// the rigid margins meet the criteria
-    pub rigid_meets_criteria: bool,
+    /// the rigid margins (gain, phase, delay, the rigid band and the criteria)
+    pub rigid: RigidMargins,
     /// one entry per elastic mode, in the order of the elastic model's frequencies
     pub modes: Vec<ModeMargin>,
 }
@@ -430,7 +414,7 @@ fn crossings(
 }
 
 /// The rigid margins of the loop at one configuration (see the module docs): what a dispersion
-/// sample keeps, the same values as the rigid fields of [`LoopMargins`].
+/// sample keeps, and [`LoopMargins::rigid`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RigidMargins {
     /// upper rigid gain margin [dB] (+inf: no phase crossover with |L| < 1 in the rigid band)
@@ -719,15 +703,7 @@ pub fn margins_and_eigenvalues(
     let m = LoopMargins {
         stable: spectral_radius < 1.0,
         spectral_radius,
-        gain_margin_db: rigid.gain_margin_db,
-        gain_margin_hz: rigid.gain_margin_hz,
-        lower_gain_margin_db: rigid.lower_gain_margin_db,
-        lower_gain_margin_hz: rigid.lower_gain_margin_hz,
-        phase_margin_deg: rigid.phase_margin_deg,
-        crossover_hz: rigid.crossover_hz,
-        delay_margin_s: rigid.delay_margin_s,
-        rigid_band_hz: rigid.rigid_band_hz,
-        rigid_meets_criteria: rigid.rigid_meets_criteria,
+        rigid,
         modes: out_modes,
     };
     Ok((m, z))
@@ -898,48 +874,21 @@ pub fn frequency_response(
 mod tests {
     use super::*;
     use crate::closed_loop::AdaptiveNotchConfig;
-    use crate::pitch::{Actuator, Controller, RigidPitch};
-    use crate::vehicle::{Joint, Segment, Vehicle, VehicleRitz};
+    use crate::pitch::Controller;
+    use crate::test_vehicles;
+    use crate::vehicle::Segment;
 
-    /// The paper's loop around its vehicle at `p0_bar` EI/L² (`kr_factor` on the joint).
+    /// The paper's loop (no estimator pre-filter) around its vehicle at `p0_bar` EI/L²
+    /// (`kr_factor` on the joint).
     fn paper(p0_bar: f64, kr_factor: f64) -> (LoopConfig, Airframe) {
-        let (ei, m, l) = (8.1997e10, 1500.0, 20.0);
-        let seg = |length| Segment {
-            length,
-            ei,
-            mass_per_length: m,
-            shear_stiffness: f64::INFINITY,
-            rotary_inertia: 0.0,
-        };
-        let joint = Joint {
-            kr: kr_factor * 3000.0 * ei / l,
-            ks: 3000.0 * ei / l.powi(3),
-            cr: 0.0,
-            cs: 0.0,
-        };
-        let v = Vehicle::new(&[seg(4.0), seg(16.0)], &[joint], &[]).unwrap();
-        let ritz = VehicleRitz::new(&v, 8).unwrap();
-        let e = v
-            .elastic_model(&ritz, p0_bar * v.force_scale(), &[0.005; 8], 0.04 * l, l)
-            .unwrap();
-        let rigid = RigidPitch::default();
-        let fs = 1000.0;
+        let segment = |l| Segment::bernoulli(l, test_vehicles::EI, test_vehicles::M);
+        let v = test_vehicles::jointed(4.0, kr_factor * 3000.0, 3000.0, segment, &[]);
+        let e = test_vehicles::elastic(&v, p0_bar, 8);
         let cfg = LoopConfig {
-            fs,
-            rigid,
-            actuator: Actuator::new(0.005, 0.349, 0.0873).unwrap(),
-            controller: Controller::pd_for_bandwidth(&rigid, 5.0, 0.7).unwrap(),
-            force_per_rad: 2.0e5,
-            rolloff: Some(Biquad::lowpass(50.0, core::f64::consts::FRAC_1_SQRT_2, fs).unwrap()),
-            notch: NotchMode::Off,
             estimator_prefilter: None,
-            observer_hz: 2.0,
-            delay_samples: 1,
-            divergence_bound: 0.1,
-            rate_substeps: 16,
-            channels: None,
+            ..test_vehicles::paper_loop()
         };
-        let af = Airframe::paper(&rigid, cfg.force_per_rad, Some(&e)).unwrap();
+        let af = Airframe::paper(&cfg.rigid, cfg.force_per_rad, Some(&e)).unwrap();
         (cfg, af)
     }
 
@@ -978,14 +927,14 @@ mod tests {
                 let (m, z_ref) = margins_and_eigenvalues(&cfg, &af, nf, &DEFAULT_CRITERIA).unwrap();
                 assert_eq!(z, z_ref);
                 let pairs = [
-                    (r.gain_margin_db, m.gain_margin_db),
-                    (r.gain_margin_hz, m.gain_margin_hz),
-                    (r.lower_gain_margin_db, m.lower_gain_margin_db),
-                    (r.lower_gain_margin_hz, m.lower_gain_margin_hz),
-                    (r.phase_margin_deg, m.phase_margin_deg),
-                    (r.crossover_hz, m.crossover_hz),
-                    (r.delay_margin_s, m.delay_margin_s),
-                    (r.rigid_band_hz, m.rigid_band_hz),
+                    (r.gain_margin_db, m.rigid.gain_margin_db),
+                    (r.gain_margin_hz, m.rigid.gain_margin_hz),
+                    (r.lower_gain_margin_db, m.rigid.lower_gain_margin_db),
+                    (r.lower_gain_margin_hz, m.rigid.lower_gain_margin_hz),
+                    (r.phase_margin_deg, m.rigid.phase_margin_deg),
+                    (r.crossover_hz, m.rigid.crossover_hz),
+                    (r.delay_margin_s, m.rigid.delay_margin_s),
+                    (r.rigid_band_hz, m.rigid.rigid_band_hz),
                 ];
                 for (k, (a, b)) in pairs.iter().enumerate() {
                     assert!(
@@ -994,8 +943,11 @@ mod tests {
                         cfg.notch
                     );
                 }
-                assert!(m.phase_margin_deg.is_finite(), "a crossover to compare");
-                assert_eq!(r.rigid_meets_criteria, m.rigid_meets_criteria);
+                assert!(
+                    m.rigid.phase_margin_deg.is_finite(),
+                    "a crossover to compare"
+                );
+                assert_eq!(r.rigid_meets_criteria, m.rigid.rigid_meets_criteria);
             }
         }
     }

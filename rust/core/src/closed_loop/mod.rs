@@ -23,7 +23,7 @@
 //!   its eigenvalues as growth rates and frequencies.
 //! * [`open_loop`] — the same loop broken at the actuator command, its frequency response, and
 //!   [`margins`]: rigid gain, phase and delay margins and the margins of every bending mode;
-//!   [`margins_sweep`] builds the operating points of a thrust sweep in the core, in parallel.
+//!   [`margins_sweep_until`] builds the operating points of a thrust sweep in the core, in parallel.
 //! * [`dispersions_batch`] — a chunk of Monte Carlo samples in one call: each sample's vehicle and
 //!   loop from its factors, then analysis, margins and the adaptive run at every thrust.
 
@@ -61,6 +61,6 @@ pub use sim::{
     run, run_until, sample_count, simulate, simulate_until, ClosedLoop, LoopResponse, Sample,
 };
 pub use sweep::{
-    margins_sweep, margins_sweep_given, margins_sweep_given_until, margins_sweep_until,
-    notch_target, ElasticSource, NotchCentre, SweepPoint, VehicleSource,
+    margins_sweep_given_until, margins_sweep_until, notch_target, ElasticSource, NotchCentre,
+    SweepPoint, VehicleSource,
 };

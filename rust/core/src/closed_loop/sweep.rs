@@ -81,23 +81,10 @@ pub struct SweepPoint {
 }
 
 /// The margins at every thrust of `p0s` [N], the elastic models built from `source` in the core
-/// (the paper's airframe around each, [`Airframe::paper`]), in parallel. `cfg`'s notch gives the
-/// notch width (its centre is `notch`'s); `min_frequency` [Hz] separates the rigid from the
-/// bending eigenvalues for [`NotchCentre::Dominant`].
-pub fn margins_sweep(
-    cfg: &LoopConfig,
-    source: &dyn ElasticSource,
-    p0s: &[f64],
-    notch: NotchCentre,
-    min_frequency: f64,
-    criteria: &MarginCriteria,
-) -> CoreResult<Vec<SweepPoint>> {
-    let never = crate::parallel::Cancel::never();
-    margins_sweep_until(cfg, source, p0s, notch, min_frequency, criteria, never)
-}
-
-/// [`margins_sweep`] that stops when `cancel` is set: no thrust starts after it, and the sweep
-/// is [`CoreError::Interrupted`].
+/// (the paper's airframe around each, [`Airframe::paper`]), in parallel; it stops when `cancel`
+/// is set: no thrust starts after it, and the sweep is [`CoreError::Interrupted`]. `cfg`'s notch
+/// gives the notch width (its centre is `notch`'s); `min_frequency` [Hz] separates the rigid
+/// from the bending eigenvalues for [`NotchCentre::Dominant`].
 pub fn margins_sweep_until(
     cfg: &LoopConfig,
     source: &dyn ElasticSource,
@@ -144,19 +131,8 @@ pub fn margins_sweep_until(
         .collect()
 }
 
-/// [`margins_sweep`] with one given elastic model per thrust (models from outside the core).
-pub fn margins_sweep_given(
-    cfg: &LoopConfig,
-    models: &[ElasticModel],
-    notch: NotchCentre,
-    min_frequency: f64,
-    criteria: &MarginCriteria,
-) -> CoreResult<Vec<SweepPoint>> {
-    let never = crate::parallel::Cancel::never();
-    margins_sweep_given_until(cfg, models, notch, min_frequency, criteria, never)
-}
-
-/// [`margins_sweep_given`] that stops when `cancel` is set ([`margins_sweep_until`]).
+/// [`margins_sweep_until`] with one given elastic model per thrust (models from outside the
+/// core).
 pub fn margins_sweep_given_until(
     cfg: &LoopConfig,
     models: &[ElasticModel],

@@ -28,7 +28,7 @@
 //! ```
 
 use super::engine::{Actuator, Control};
-use super::plant::{coordinates, Coordinates, FlightSetup};
+use super::plant::{coordinates, FlightSetup};
 use super::{FlightError, FlightResult};
 use crate::closed_loop::{structural_modes, Airframe};
 use crate::error::CoreError;
@@ -52,36 +52,21 @@ pub fn loop_airframe(
         actuator: Actuator::Ideal,
         ..*setup
     };
-    let Coordinates {
-        nq,
-        nm,
-        mass,
-        kq,
-        cq,
-        bq,
-        eq,
-        sensors,
-        acc,
-        ..
-    } = coordinates(vehicle, ritz, &ideal)?;
-    let row = |kind: &str| sensors.iter().find(|(k, _, _)| *k == kind);
+    let co = coordinates(vehicle, ritz, &ideal)?;
+    let (nq, nm) = (co.nq, co.nm);
+    let row = |kind: &str| co.sensors.iter().find(|(k, _, _)| *k == kind);
     let (Some(att), Some(rate)) = (row("attitude"), row("rate")) else {
         return Err(refuse(
             "sensors",
             "the loop needs at least one attitude and one rate sensor",
         ));
     };
+    let a = co.state_matrix(0);
     let n = 2 * nq;
-    let mut a = DMatrix::<f64>::zeros(n, n);
     let (mut b, mut e) = (DVector::<f64>::zeros(n), DVector::<f64>::zeros(n));
     for i in 0..nq {
-        a[(i, nq + i)] = 1.0;
-        for j in 0..nq {
-            a[(nq + i, j)] = -kq[(i, j)] / mass[i];
-            a[(nq + i, nq + j)] = -cq[(i, j)] / mass[i];
-        }
-        b[nq + i] = bq[i] / mass[i];
-        e[nq + i] = eq[i] / mass[i];
+        b[nq + i] = co.bq[i] / co.mass[i];
+        e[nq + i] = co.eq[i] / co.mass[i];
     }
     let mut rows = DMatrix::<f64>::zeros(5, n);
     for j in 0..nq {
@@ -132,21 +117,25 @@ pub fn loop_airframe(
     let pick = |v: &DVector<f64>| keep.iter().map(|&i| v[i]).collect::<Vec<f64>>();
     let row = |r: usize| keep.iter().map(|&j| rows[(r, j)]).collect::<Vec<f64>>();
     // the bending modes under the thrust: the elastic block of K and C (unit modal masses)
-    let k_e: Vec<f64> = (0..nm * nm).map(|q| kq[(2 + q / nm, 2 + q % nm)]).collect();
-    let c_e: Vec<f64> = (0..nm * nm).map(|q| cq[(2 + q / nm, 2 + q % nm)]).collect();
+    let k_e: Vec<f64> = (0..nm * nm)
+        .map(|q| co.kq[(2 + q / nm, 2 + q % nm)])
+        .collect();
+    let c_e: Vec<f64> = (0..nm * nm)
+        .map(|q| co.cq[(2 + q / nm, 2 + q % nm)])
+        .collect();
     let mut modes = if nm > 0 {
         structural_modes(nm, &k_e, &c_e)?
     } else {
         Vec::new()
     };
     // the slosh pendulums in the axial acceleration (Eq. 9.23): assessed like the bending modes
-    if acc > 0.0 {
-        modes.extend(
-            setup
-                .slosh
-                .iter()
-                .map(|s| (s.frequency(acc) / (2.0 * std::f64::consts::PI), s.damping)),
-        );
+    if co.acc > 0.0 {
+        modes.extend(setup.slosh.iter().map(|s| {
+            (
+                s.frequency(co.acc) / (2.0 * std::f64::consts::PI),
+                s.damping,
+            )
+        }));
     }
     Ok(Airframe::new(
         m,

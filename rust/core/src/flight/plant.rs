@@ -239,6 +239,25 @@ pub(crate) struct Coordinates {
     pub rb: RigidBody,
 }
 
+impl Coordinates {
+    /// `[[0, I], [−M⁻¹K, −M⁻¹C]]` of the state `[q, q̇]` (Eq. 9.18 without the actuator) after
+    /// `offset` leading states, in a square matrix of `offset + 2·nq`.
+    pub fn state_matrix(&self, offset: usize) -> DMatrix<f64> {
+        let nq = self.nq;
+        let n = offset + 2 * nq;
+        let (p0, v0) = (offset, offset + nq);
+        let mut a = DMatrix::<f64>::zeros(n, n);
+        for i in 0..nq {
+            a[(p0 + i, v0 + i)] = 1.0;
+            for j in 0..nq {
+                a[(v0 + i, p0 + j)] = -self.kq[(i, j)] / self.mass[i];
+                a[(v0 + i, v0 + j)] = -self.cq[(i, j)] / self.mass[i];
+            }
+        }
+        a
+    }
+}
+
 /// Builds the flight plant of `vehicle` with the Ritz model `ritz` (None: a rigid vehicle).
 pub fn flight_plant(
     vehicle: &Vehicle,
@@ -246,23 +265,10 @@ pub fn flight_plant(
     setup: &FlightSetup<'_>,
 ) -> FlightResult<FlightPlant> {
     setup.actuator.validate()?;
-    let Coordinates {
-        nq,
-        nm,
-        ns,
-        mass,
-        kq,
-        cq,
-        bq,
-        eq,
-        sensors,
-        acc,
-        total_mass,
-        rb,
-    } = coordinates(vehicle, ritz, setup)?;
-    let _ = rb;
+    let co = coordinates(vehicle, ritz, setup)?;
+    let (nq, nm, ns) = (co.nq, co.nm, co.ns);
     // the state space, Eq. 9.18
-    let has_reaction = eq.iter().any(|v| *v != 0.0);
+    let has_reaction = co.eq.iter().any(|v| *v != 0.0);
     if has_reaction && !matches!(setup.actuator, Actuator::SecondOrder { .. }) {
         return Err(CoreError::InvalidInput {
             name: "actuator",
@@ -272,28 +278,21 @@ pub fn flight_plant(
         .into());
     }
     let na = setup.actuator.n_states();
-    let n = na + 2 * nq;
+    let mut a = co.state_matrix(na);
+    let n = a.nrows();
     let (p0, v0) = (na, na + nq);
-    let mut a = DMatrix::<f64>::zeros(n, n);
     let mut b = vec![0.0; n];
-    for i in 0..nq {
-        a[(p0 + i, v0 + i)] = 1.0;
-        for j in 0..nq {
-            a[(v0 + i, p0 + j)] = -kq[(i, j)] / mass[i];
-            a[(v0 + i, v0 + j)] = -cq[(i, j)] / mass[i];
-        }
-    }
     match setup.actuator {
         Actuator::Ideal => {
             for i in 0..nq {
-                b[v0 + i] = bq[i] / mass[i];
+                b[v0 + i] = co.bq[i] / co.mass[i];
             }
         }
         Actuator::FirstOrder { tau } => {
             a[(0, 0)] = -1.0 / tau;
             b[0] = 1.0 / tau;
             for i in 0..nq {
-                a[(v0 + i, 0)] = bq[i] / mass[i];
+                a[(v0 + i, 0)] = co.bq[i] / co.mass[i];
             }
         }
         Actuator::SecondOrder { omega, zeta } => {
@@ -303,9 +302,9 @@ pub fn flight_plant(
             a[(1, 1)] = -2.0 * zeta * omega;
             b[1] = w2;
             for i in 0..nq {
-                a[(v0 + i, 0)] = (bq[i] - w2 * eq[i]) / mass[i];
-                a[(v0 + i, 1)] = -2.0 * zeta * omega * eq[i] / mass[i];
-                b[v0 + i] = w2 * eq[i] / mass[i];
+                a[(v0 + i, 0)] = (co.bq[i] - w2 * co.eq[i]) / co.mass[i];
+                a[(v0 + i, 1)] = -2.0 * zeta * omega * co.eq[i] / co.mass[i];
+                b[v0 + i] = w2 * co.eq[i] / co.mass[i];
             }
         }
     }
@@ -313,7 +312,7 @@ pub fn flight_plant(
     // blended sensors, Eq. 9.19
     let mut outputs = Vec::new();
     let mut rows: Vec<Vec<f64>> = Vec::new();
-    for (name, rot, _) in &sensors {
+    for (name, rot, _) in &co.sensors {
         let mut row = vec![0.0; n];
         let off = if *name == SensorKind::Attitude.name() {
             p0
@@ -347,9 +346,9 @@ pub fn flight_plant(
         n_actuator: na,
         n_modes: nm,
         n_slosh: ns,
-        axial_acceleration: acc,
-        total_mass,
-        rigid: rb,
+        axial_acceleration: co.acc,
+        total_mass: co.total_mass,
+        rigid: co.rb,
     })
 }
 

@@ -49,13 +49,20 @@ impl VehicleModes {
 
     /// φᵢ⁽ᵈ⁾(x̄), `d` = 0…3, at `x̄ ∈ [0, 1]` (clamped); at a station the fore piece is used.
     pub fn value(&self, i: usize, x: f64, d: usize) -> f64 {
+        let (p, s) = self.locate(x);
+        self.piece_value(i, p, s, d)
+    }
+
+    /// The piece of `x̄ ∈ [0, 1]` (clamped; at a station the fore piece) and the local
+    /// coordinate on it.
+    fn locate(&self, x: f64) -> (usize, f64) {
         let x = x.clamp(0.0, 1.0);
         let p = self
             .geometry
             .partition_point(|g| g.0 + g.1 < x)
             .min(self.geometry.len() - 1);
         let (x0, len, _) = self.geometry[p];
-        self.piece_value(i, p, (x - x0).clamp(0.0, len), d)
+        (p, (x - x0).clamp(0.0, len))
     }
 
     /// φᵢ⁽ᵈ⁾ on piece `p` at local coordinate `s` (the deflection w and its derivatives).
@@ -71,13 +78,7 @@ impl VehicleModes {
     /// The section rotation ψᵢ(x̄) of mode i: φᵢ′ on a Bernoulli–Euler piece, the field ψ on a
     /// Timoshenko one (docs/theory.md §13); at a station the fore piece is used.
     pub fn rotation(&self, i: usize, x: f64) -> f64 {
-        let x = x.clamp(0.0, 1.0);
-        let p = self
-            .geometry
-            .partition_point(|g| g.0 + g.1 < x)
-            .min(self.geometry.len() - 1);
-        let (x0, len, _) = self.geometry[p];
-        let s = (x - x0).clamp(0.0, len);
+        let (p, s) = self.locate(x);
         match &self.members[p] {
             Some(m) => m.fields(self.lam[i], &self.coef[i][p], s)[2],
             None => self.piece_value(i, p, s, 1),

@@ -210,6 +210,11 @@ macro_rules! matrix_accessors {
 }
 pub(crate) use matrix_accessors;
 
+/// Whether a damping matrix has any non-zero entry (dashpots that make the search damped).
+pub(crate) fn any_nonzero(a: &Mat<f64>) -> bool {
+    a.col_iter().any(|c| c.iter().any(|&v| v != 0.0))
+}
+
 impl RitzMatrices for VehicleRitz {
     fn n(&self) -> usize {
         self.modes.len()
@@ -234,6 +239,6 @@ impl RitzMatrices for VehicleRitz {
         self.modes.lam.iter().map(|l| l * l).collect()
     }
     fn has_discrete_damping(&self) -> bool {
-        self.c_joint.col_iter().any(|c| c.iter().any(|&v| v != 0.0))
+        any_nonzero(&self.c_joint)
     }
 }

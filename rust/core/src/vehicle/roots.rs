@@ -348,7 +348,6 @@ fn brent_bracketed(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::vehicle::{Joint, Segment};
     use std::cell::Cell;
 
     thread_local! {
@@ -358,23 +357,7 @@ mod tests {
         pub(super) static DENSE: Cell<bool> = const { Cell::new(false) };
     }
 
-    fn paper() -> Vehicle {
-        let (ei, m, l) = (8.1997e10, 1500.0, 20.0);
-        let seg = |length| Segment {
-            length,
-            ei,
-            mass_per_length: m,
-            shear_stiffness: f64::INFINITY,
-            rotary_inertia: 0.0,
-        };
-        let joint = Joint {
-            kr: 3000.0 * ei / l,
-            ks: 3000.0 * ei / l.powi(3),
-            cr: 0.0,
-            cs: 0.0,
-        };
-        Vehicle::new(&[seg(4.0), seg(16.0)], &[joint], &[]).unwrap()
-    }
+    use crate::test_vehicles::{assert_counted, five_segment, paper};
 
     #[test]
     fn paper_roots_are_certified_by_the_count_in_few_factorisations() {
@@ -385,78 +368,19 @@ mod tests {
             let used = PROBES.with(|c| c.get());
             // grid (n + 2) and about 7 per root; the former search took about 27 per root
             assert!(used <= 9 * n + 4, "N = {n}: {used} factorisations");
-            for (k, &x) in r.iter().enumerate() {
-                assert_eq!(
-                    v.count_below(x * (1.0 - 1e-13)).unwrap(),
-                    k,
-                    "below root {k}"
-                );
-                assert_eq!(
-                    v.count_below(x * (1.0 + 1e-13)).unwrap(),
-                    k + 1,
-                    "above root {k}"
-                );
-            }
+            assert_counted(&v, &r, 1e-13, &format!("N = {n}"));
         }
     }
 
     #[test]
     fn roots_hidden_in_round_off_end_at_a_narrow_certified_bracket() {
         // the 5-segment vehicle of the benches: its lowest root sits in ±6e-13 of round-off
-        let seg = |length, ei, mass_per_length| Segment {
-            length,
-            ei,
-            mass_per_length,
-            shear_stiffness: f64::INFINITY,
-            rotary_inertia: 0.0,
-        };
-        let joint = |kr, ks| Joint {
-            kr,
-            ks,
-            cr: 0.0,
-            cs: 0.0,
-        };
-        let pm = |x, mass, inertia| crate::vehicle::PointMass { x, mass, inertia };
-        let v = Vehicle::new(
-            &[
-                seg(3.0, 2e9, 300.0),
-                seg(5.0, 6e9, 700.0),
-                seg(6.0, 1.2e10, 1200.0),
-                seg(8.0, 2.5e10, 2000.0),
-                seg(6.0, 3e10, 2400.0),
-            ],
-            &[
-                joint(5e8, 4e9),
-                joint(9e8, 8e9),
-                joint(2e9, 1.5e10),
-                joint(4e9, 3e10),
-            ],
-            &[
-                pm(0.8, 500.0, 40.0),
-                pm(3.0, 300.0, 20.0),
-                pm(8.0, 900.0, 90.0),
-                pm(14.0, 1200.0, 150.0),
-                pm(22.0, 1500.0, 200.0),
-                pm(28.0, 3000.0, 600.0),
-            ],
-        )
-        .unwrap();
+        let v = five_segment();
         PROBES.with(|c| c.set(0));
         let r = v.roots(8).unwrap();
         let used = PROBES.with(|c| c.get());
         assert!(used <= 100, "{used} factorisations");
-        for (k, &x) in r.iter().enumerate() {
-            assert_eq!(
-                v.count_below(x * (1.0 - 2e-12)).unwrap(),
-                k,
-                "below root {k}"
-            );
-            assert_eq!(
-                v.count_below(x * (1.0 + 2e-12)).unwrap(),
-                k + 1,
-                "above root {k}"
-            );
-        }
+        assert_counted(&v, &r, 2e-12, "five segments");
     }
 
     #[test]

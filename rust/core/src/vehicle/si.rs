@@ -286,18 +286,7 @@ impl RitzMatrices for ModalMatrices {
     fn n(&self) -> usize {
         self.omega.len()
     }
-    fn mass_matrix(&self) -> &faer::Mat<f64> {
-        &self.m
-    }
-    fn elastic_stiffness(&self) -> &faer::Mat<f64> {
-        &self.k0
-    }
-    fn geometric_stiffness(&self) -> &faer::Mat<f64> {
-        &self.g
-    }
-    fn follower_matrix(&self) -> &faer::Mat<f64> {
-        &self.f
-    }
+    super::ritz::matrix_accessors!();
     /// The given damping matrix (the modal ratios of the argument are not used: they are in it).
     fn damping_matrix(&self, _zeta: &[f64]) -> faer::Mat<f64> {
         self.c.clone()
@@ -309,6 +298,6 @@ impl RitzMatrices for ModalMatrices {
         self.omega.clone()
     }
     fn has_discrete_damping(&self) -> bool {
-        self.c.col_iter().any(|c| c.iter().any(|&v| v != 0.0))
+        super::ritz::any_nonzero(&self.c)
     }
 }
