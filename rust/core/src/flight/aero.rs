@@ -2,7 +2,7 @@
 //! N_α·α, N_α = q̄·S·CNα, at the centre of pressure with α = ψ(x_cp) − ż/V, and the drag
 //! D = q̄·S·C_A along the body axis. q̄ = 0 (vacuum, lift-off) is valid, with V = 0 too.
 
-use super::{check, InputError};
+use super::{item_check, InputError};
 
 /// A flight condition's aerodynamics.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -32,57 +32,44 @@ impl Aerodynamics {
         x_cp: f64,
         axial_coefficient: f64,
     ) -> Result<Self, InputError> {
+        let check = item_check("aero", None);
         check(
-            "aero",
-            None,
             "dynamic_pressure",
             dynamic_pressure,
             (0.0..=1e7).contains(&dynamic_pressure),
             "0 <= dynamic_pressure <= 1e7 Pa",
         )?;
         check(
-            "aero",
-            None,
             "speed",
             speed,
             (0.0..=1e5).contains(&speed),
             "0 <= speed <= 1e5 m/s",
         )?;
         check(
-            "aero",
-            None,
             "speed",
             speed,
             dynamic_pressure == 0.0 || speed > 0.0,
             "speed > 0 when dynamic_pressure > 0",
         )?;
         check(
-            "aero",
-            None,
             "reference_area",
             reference_area,
             reference_area > 0.0 && reference_area <= 1e4,
             "0 < reference_area <= 1e4 m^2",
         )?;
         check(
-            "aero",
-            None,
             "cn_alpha",
             cn_alpha,
             cn_alpha.abs() <= 100.0,
             "|cn_alpha| <= 100 per rad",
         )?;
         check(
-            "aero",
-            None,
             "x_cp",
             x_cp,
             x_cp >= 0.0,
             "0 <= x_cp <= the vehicle length (m from the nose)",
         )?;
         check(
-            "aero",
-            None,
             "axial_coefficient",
             axial_coefficient,
             (0.0..=100.0).contains(&axial_coefficient),

@@ -7,7 +7,7 @@
 //! only the reaction of its rotation relative to the section, the generalized force E·δ̈ with
 //! `E = m_e·l_e·h(x_g) − I_G·r(x_g)`, `I_G = I_e + m_e·l_e²` (Eq. 9.10).
 
-use super::{check, InputError};
+use super::{item_check, InputError};
 
 /// Largest engine mass, kg, and inertia, kg m² (a sanity bound far above any engine).
 pub const MAX_ENGINE_MASS: f64 = 1e7;
@@ -31,33 +31,26 @@ pub struct Engine {
 impl Engine {
     /// Validates the fields (the gimbal position against the vehicle in the plant).
     pub fn new(x_gimbal: f64, mass: f64, cg_offset: f64, inertia: f64) -> Result<Self, InputError> {
+        let check = item_check("engine", None);
         check(
-            "engine",
-            None,
             "x_gimbal",
             x_gimbal,
             x_gimbal >= 0.0,
             "0 <= x_gimbal <= the vehicle length (m from the nose)",
         )?;
         check(
-            "engine",
-            None,
             "mass",
             mass,
             (0.0..=MAX_ENGINE_MASS).contains(&mass),
             "0 <= mass <= 1e7 kg",
         )?;
         check(
-            "engine",
-            None,
             "cg_offset",
             cg_offset,
             cg_offset.abs() <= MAX_CG_OFFSET,
             "|cg_offset| <= 100 m (aft of the gimbal positive)",
         )?;
         check(
-            "engine",
-            None,
             "inertia",
             inertia,
             (0.0..=MAX_ENGINE_MASS * MAX_CG_OFFSET * MAX_CG_OFFSET).contains(&inertia),

@@ -123,3 +123,11 @@ pub(crate) fn check(
         })
     }
 }
+
+/// [`check`] for the fields of one input item (`item`, `index` in its list), the item given once.
+pub(crate) fn item_check(
+    item: &'static str,
+    index: Option<usize>,
+) -> impl Fn(&'static str, f64, bool, &str) -> Result<f64, InputError> {
+    move |field, v, ok, allowed| check(item, index, field, v, ok, allowed)
+}

@@ -5,7 +5,7 @@
 //! with unit gain whatever the weights (which may be negative). The nulling blend is the
 //! least-norm `w` with `Σ w = 1`, `Σ w·Φ′ᵢ(x) = 0` (Eq. 9.20).
 
-use super::{check, InputError};
+use super::{item_check, InputError};
 use crate::error::{CoreError, CoreResult};
 
 /// What a sensor measures.
@@ -58,17 +58,14 @@ impl Sensor {
         weight: f64,
         index: Option<usize>,
     ) -> Result<Self, InputError> {
+        let check = item_check("sensors", index);
         check(
-            "sensors",
-            index,
             "x",
             x,
             x >= 0.0,
             "0 <= x <= the vehicle length (m from the nose)",
         )?;
         check(
-            "sensors",
-            index,
             "weight",
             weight,
             weight.abs() <= MAX_WEIGHT,

@@ -6,7 +6,7 @@
 //! `K_θθ += m·a·l_h`, `K_θη = K_ηθ += −m·a·Φ(x_h)` (Eq. 9.15). Damping: a dashpot 2ζ·m·ω on the
 //! same relative motion.
 
-use super::{check, InputError};
+use super::{item_check, InputError};
 
 /// Largest slosh mass, kg.
 pub const MAX_SLOSH_MASS: f64 = 1e7;
@@ -34,33 +34,26 @@ impl SloshMode {
         damping: f64,
         index: Option<usize>,
     ) -> Result<Self, InputError> {
+        let check = item_check("slosh", index);
         check(
-            "slosh",
-            index,
             "x_hinge",
             x_hinge,
             x_hinge >= 0.0,
             "0 <= x_hinge <= the vehicle length (m from the nose)",
         )?;
         check(
-            "slosh",
-            index,
             "mass",
             mass,
             mass > 0.0 && mass <= MAX_SLOSH_MASS,
             "0 < mass <= 1e7 kg",
         )?;
         check(
-            "slosh",
-            index,
             "length",
             length,
             length > 1e-6 && length <= 1e3,
             "1e-6 < length <= 1e3 m",
         )?;
         check(
-            "slosh",
-            index,
             "damping",
             damping,
             (0.0..=10.0).contains(&damping),
