@@ -315,7 +315,9 @@ impl DiscreteStep {
             });
         }
         let e = m.exp();
-        if e.iter().any(|v| !(v.abs() <= TRANSITION_LIMIT)) {
+        if e.iter()
+            .any(|v| !v.is_finite() || v.abs() > TRANSITION_LIMIT)
+        {
             return Err(CoreError::NoConvergence {
                 what: "matrix exponential of the plant",
             });
