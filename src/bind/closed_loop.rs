@@ -47,13 +47,7 @@ impl PyChannelChain {
         notches: Vec<(f64, f64)>,
         notch: bool,
     ) -> PyCoreResult<Self> {
-        flexlv_core::error::check_open(
-            "rolloff_damping",
-            rolloff_damping,
-            0.0,
-            10.0,
-            "0 < rolloff_damping < 10",
-        )?;
+        flexlv_core::closed_loop::check_rolloff_damping(rolloff_damping)?;
         ChannelChain::new(None, &notches, notch)?;
         Ok(Self {
             rolloff_hz,
@@ -248,14 +242,7 @@ impl PyLoopConfig {
         let actuator =
             Actuator::with_dynamics(dynamics, rate_limit, deflection_limit).map_err(e)?;
         let controller = Controller::new(kp, kd, ki).map_err(e)?;
-        flexlv_core::error::check_open(
-            "rolloff_damping",
-            rolloff_damping,
-            0.0,
-            10.0,
-            "0 < rolloff_damping < 10",
-        )
-        .map_err(e)?;
+        flexlv_core::closed_loop::check_rolloff_damping(rolloff_damping).map_err(e)?;
         let rolloff = match rolloff_hz {
             None => None,
             Some(fc) => Some(Biquad::lowpass(fc, rolloff_damping, fs).map_err(e)?),

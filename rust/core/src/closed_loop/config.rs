@@ -4,6 +4,18 @@ use crate::error::{check_closed, check_open, CoreError, CoreResult};
 use crate::notch::{AdaptiveNotchConfig, NotchCascadeConfig, NotchCoefficients};
 use crate::pitch::{Actuator, Biquad, Controller, RigidPitch};
 
+/// The roll-off's damping ratio, checked `0 < rolloff_damping < 10` (the loop's and each
+/// channel's roll-off alike).
+pub fn check_rolloff_damping(zeta: f64) -> CoreResult<f64> {
+    check_open(
+        "rolloff_damping",
+        zeta,
+        0.0,
+        10.0,
+        "0 < rolloff_damping < 10",
+    )
+}
+
 /// Most fixed notches one channel's chain may hold.
 pub const MAX_FIXED_NOTCHES: usize = 8;
 /// Most sections of the loop's adaptive cascade.

@@ -39,7 +39,10 @@ mod sim;
 mod sweep;
 
 pub use crate::notch::AdaptiveNotchConfig;
-pub use config::{ChannelChain, LoopConfig, NotchMode, MAX_ADAPTIVE_SECTIONS, MAX_FIXED_NOTCHES};
+pub use config::{
+    check_rolloff_damping, ChannelChain, LoopConfig, NotchMode, MAX_ADAPTIVE_SECTIONS,
+    MAX_FIXED_NOTCHES,
+};
 pub use defaults::{
     default_forgetting, vehicle_defaults, LoopDefaults, VehicleDefaults, DEFAULT_LOOP,
     FS_PER_FIRST_MODE, MAX_BATCH, MAX_SAMPLES,
